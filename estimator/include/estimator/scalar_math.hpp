@@ -1,0 +1,81 @@
+#pragma once
+// Elementary functions over the estimator's Scalar. Every estimator file calls these instead of
+// std:: directly, so that a fixed-point Scalar later needs one specialisation point, and so that
+// float code never silently promotes to double (std::exp(float) resolves to the float overload).
+
+#include <cmath>
+#include <limits>
+
+namespace mu::est::math {
+
+template <typename Scalar>
+constexpr Scalar lit(long double value) {
+  return static_cast<Scalar>(value);
+}
+
+template <typename Scalar>
+Scalar sqrt(Scalar x) {
+  return std::sqrt(x);
+}
+template <typename Scalar>
+Scalar exp(Scalar x) {
+  return std::exp(x);
+}
+template <typename Scalar>
+Scalar log(Scalar x) {
+  return std::log(x);
+}
+template <typename Scalar>
+Scalar sin(Scalar x) {
+  return std::sin(x);
+}
+template <typename Scalar>
+Scalar cos(Scalar x) {
+  return std::cos(x);
+}
+template <typename Scalar>
+Scalar atan(Scalar x) {
+  return std::atan(x);
+}
+template <typename Scalar>
+Scalar atan2(Scalar y, Scalar x) {
+  return std::atan2(y, x);
+}
+template <typename Scalar>
+Scalar abs(Scalar x) {
+  return std::fabs(x);
+}
+template <typename Scalar>
+Scalar pow(Scalar base, Scalar exponent) {
+  return std::pow(base, exponent);
+}
+template <typename Scalar>
+bool is_finite(Scalar x) {
+  return std::isfinite(x);
+}
+template <typename Scalar>
+constexpr Scalar min(Scalar a, Scalar b) {
+  return b < a ? b : a;
+}
+template <typename Scalar>
+constexpr Scalar max(Scalar a, Scalar b) {
+  return a < b ? b : a;
+}
+template <typename Scalar>
+constexpr Scalar clamp(Scalar x, Scalar lo, Scalar hi) {
+  return x < lo ? lo : (hi < x ? hi : x);
+}
+template <typename Scalar>
+constexpr Scalar sign(Scalar x) {
+  return x < Scalar(0) ? Scalar(-1) : Scalar(1);
+}
+template <typename Scalar>
+constexpr Scalar pi() {
+  return static_cast<Scalar>(3.14159265358979323846L);
+}
+template <typename Scalar>
+constexpr Scalar gravity() {
+  return static_cast<Scalar>(9.80665L);
+}
+
+}  // namespace mu::est::math

@@ -1,0 +1,1 @@
+mu_add_test_areas()
