@@ -1,0 +1,24 @@
+#pragma once
+// Vocabulary shared by every part of the estimator.
+//
+// Conventions (ISO 8855, as in can_matrix.md): body axes x forward, y left, z up; yaw rate and steer
+// angle positive counter-clockwise. Tyre forces are in the wheel frame: Fx forward, Fy to the left.
+// Longitudinal slip kappa is positive when driving, (omega*R - v_cx) / |v_cx| (MF convention). Slip
+// angle alpha is defined so that alpha > 0 produces Fy > 0 (method.md section 5).
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace mu::est {
+
+enum Wheel : std::size_t { kFrontLeft = 0, kFrontRight = 1, kRearLeft = 2, kRearRight = 3 };
+inline constexpr std::size_t kNumWheels = 4;
+
+template <typename Scalar>
+using PerWheel = std::array<Scalar, kNumWheels>;
+
+constexpr bool is_front(std::size_t wheel) { return wheel == kFrontLeft || wheel == kFrontRight; }
+constexpr bool is_left(std::size_t wheel) { return wheel == kFrontLeft || wheel == kRearLeft; }
+
+}  // namespace mu::est

@@ -1,0 +1,22 @@
+# The ECU application. For now: the Cortex-M start-up, board linker scripts and an on-target codec self-test.
+
+if(MU_TARGET_BUILD)
+  string(REPLACE "-" "_" board ${MU_QEMU_MACHINE})
+  set(MU_LINKER_DIR ${CMAKE_CURRENT_SOURCE_DIR}/target/linker)
+  set(MU_LINKER_SCRIPT ${MU_LINKER_DIR}/${board}.ld)
+
+  add_library(mu_target_startup OBJECT target/startup.cpp target/semihosting.cpp)
+  target_include_directories(mu_target_startup PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(mu_target_startup PRIVATE mu_warnings)
+
+  # mu_add_firmware(<name> <sources...>): a bootable ELF for the preset's board, with a map file.
+  function(mu_add_firmware name)
+    add_executable(${name} ${ARGN})
+    target_link_libraries(${name} PRIVATE mu_target_startup mu_warnings)
+    target_link_options(${name} PRIVATE -T${MU_LINKER_SCRIPT} -L${MU_LINKER_DIR} -Wl,-Map=$<TARGET_FILE:${name}>.map)
+    set_target_properties(${name} PROPERTIES LINK_DEPENDS "${MU_LINKER_SCRIPT};${MU_LINKER_DIR}/cortex_m_sections.ld")
+  endfunction()
+
+  mu_add_firmware(mu_fw_selftest selftest/codec_selftest.cpp)
+  target_link_libraries(mu_fw_selftest PRIVATE mu_ecu_codec mu_e2e)
+endif()

@@ -1,0 +1,89 @@
+// Cortex-M start-up: vector table, .data/.bss initialisation, FPU enable, static constructors, main().
+// Written for -nostartfiles: nothing from crt0 runs before Reset_Handler.
+
+#include <cstdint>
+
+#include "target/semihosting.hpp"
+
+extern "C" {
+// Symbols from the linker script.
+extern std::uint32_t _sidata;
+extern std::uint32_t _sdata;
+extern std::uint32_t _edata;
+extern std::uint32_t _sbss;
+extern std::uint32_t _ebss;
+extern std::uint32_t _estack;
+
+void __libc_init_array();
+int main();
+
+// __libc_init_array calls these; crti/crtn are not linked with -nostartfiles.
+void _init() {}
+void _fini() {}
+
+[[noreturn]] void Reset_Handler();
+[[noreturn]] void Default_Handler();
+void SysTick_Handler() __attribute__((weak, alias("Default_Handler")));
+}
+
+namespace {
+
+using Handler = void (*)();
+
+struct VectorTable {
+  std::uint32_t* initial_stack_pointer;
+  Handler handlers[15];
+};
+
+constexpr std::uintptr_t kCpacr = 0xE000ED88u;  // Coprocessor Access Control Register
+
+void enable_fpu() {
+  // Full access to CP10/CP11 must be granted before the first floating-point instruction executes.
+  auto* cpacr = reinterpret_cast<volatile std::uint32_t*>(kCpacr);
+  *cpacr = *cpacr | (0xFu << 20);
+  __asm volatile("dsb\n\tisb" ::: "memory");
+}
+
+void copy_data_and_zero_bss() {
+  const std::uint32_t* source = &_sidata;
+  for (std::uint32_t* word = &_sdata; word < &_edata; ++word, ++source) {
+    *word = *source;
+  }
+  for (std::uint32_t* word = &_sbss; word < &_ebss; ++word) {
+    *word = 0u;
+  }
+}
+
+}  // namespace
+
+__attribute__((section(".isr_vector"), used)) const VectorTable g_vector_table = {
+    &_estack,
+    {
+        Reset_Handler,    // Reset
+        Default_Handler,  // NMI
+        Default_Handler,  // HardFault
+        Default_Handler,  // MemManage
+        Default_Handler,  // BusFault
+        Default_Handler,  // UsageFault
+        nullptr, nullptr, nullptr, nullptr,
+        Default_Handler,  // SVCall
+        Default_Handler,  // DebugMonitor
+        nullptr,
+        Default_Handler,  // PendSV
+        SysTick_Handler,  // SysTick
+    },
+};
+
+extern "C" void Reset_Handler() {
+  copy_data_and_zero_bss();
+  enable_fpu();
+  __libc_init_array();
+  const int status = main();
+  mu::target::semihosting_exit(status);
+}
+
+// An unexpected exception is a firmware defect: report it to the host when one is attached, then stop.
+extern "C" void Default_Handler() {
+  mu::target::semihosting_write("fault: unexpected exception\n");
+  mu::target::semihosting_exit(128);
+}
