@@ -20,7 +20,7 @@ done
 
 step "host-fuzz: libFuzzer on the candump reader (clang)"
 cmake --preset host-fuzz >/dev/null
-cmake --build --preset host-fuzz -j "$jobs" --target mu_fuzz_targets
-ctest --preset host-fuzz -L libfuzzer
+cmake --build --preset host-fuzz -j "$jobs" --target canlog_libfuzzer_candump_reader
+ctest --preset host-fuzz -R 'libfuzzer' 
 
 step "all tests passed"
