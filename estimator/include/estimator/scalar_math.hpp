@@ -8,8 +8,15 @@
 
 namespace mu::est::math {
 
+// A literal converted to Scalar at compile time. Both overloads exist so that neither a plain nor an
+// L-suffixed literal is implicitly promoted or narrowed (clang warns on either under -Wdouble-promotion
+// and -Wconversion).
 template <typename Scalar>
 constexpr Scalar lit(long double value) {
+  return static_cast<Scalar>(value);
+}
+template <typename Scalar>
+constexpr Scalar lit(double value) {
   return static_cast<Scalar>(value);
 }
 
