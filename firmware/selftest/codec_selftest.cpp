@@ -37,7 +37,7 @@ void append_hex(char*& out, std::uint8_t byte) {
 
 }  // namespace
 
-int main() {
+extern "C" int firmware_main() {
   std::uint8_t payload[RoadFriction::kLength] = {};
   encode_vector(payload);
 

@@ -15,7 +15,8 @@ extern std::uint32_t _ebss;
 extern std::uint32_t _estack;
 
 void __libc_init_array();
-int main();
+// The application entry. Not called main(): ISO C++ forbids calling main, and nothing else runs first.
+int firmware_main();
 
 // __libc_init_array calls these; crti/crtn are not linked with -nostartfiles.
 void _init() {}
@@ -23,7 +24,7 @@ void _fini() {}
 
 [[noreturn]] void Reset_Handler();
 [[noreturn]] void Default_Handler();
-void SysTick_Handler() __attribute__((weak, alias("Default_Handler")));
+void SysTick_Handler();
 }
 
 namespace {
@@ -78,9 +79,12 @@ extern "C" void Reset_Handler() {
   copy_data_and_zero_bss();
   enable_fpu();
   __libc_init_array();
-  const int status = main();
+  const int status = firmware_main();
   mu::target::semihosting_exit(status);
 }
+
+// No tick consumer by default; the board HAL overrides this weak definition.
+extern "C" __attribute__((weak)) void SysTick_Handler() {}
 
 // An unexpected exception is a firmware defect: report it to the host when one is attached, then stop.
 extern "C" void Default_Handler() {
