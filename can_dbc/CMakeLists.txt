@@ -40,3 +40,10 @@ endfunction()
 
 # The ECU's own contract (can_matrix.md).
 mu_dbc_codec(mu_ecu_codec DBC ${CMAKE_CURRENT_SOURCE_DIR}/mu_ecu.dbc NAMESPACE mu::can HEADER mu_ecu_dbc.hpp)
+
+# Host tool: decode a candump log against the contract.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_executable(mu_decode tools/mu_decode.cpp)
+  target_link_libraries(mu_decode PRIVATE mu_ecu_codec mu_e2e mu_canlog mu_canlog_stdio mu_warnings)
+  install(TARGETS mu_decode RUNTIME DESTINATION bin)
+endif()
