@@ -24,6 +24,9 @@ add_subdirectory(can_dbc)
 add_subdirectory(hal)
 add_subdirectory(estimator)
 add_subdirectory(firmware)
+if(NOT MU_TARGET_BUILD)
+  add_subdirectory(host_sim)
+endif()
 
 # Host: the whole suite. Cross: only the target checks (symbol table, QEMU runs), which need the cross build.
 if(MU_BUILD_TESTS)
