@@ -1,0 +1,83 @@
+# Command-line checks of mu_sim, run by ctest:
+#   cmake -DMU_SIM=<exe> -DLIBRARY=<scenario dir> -DDATA=<this dir> -DWORK=<scratch dir> -DCASE=<case> -P <this>
+# Cases: bad_input (exit code 2 and the message), determinism (byte-identical outputs, seed changes the log),
+# road_modes (one output set per mode, --no-faults).
+
+function(run_sim result_var stderr_var)
+  execute_process(COMMAND ${MU_SIM} ${ARGN} RESULT_VARIABLE result ERROR_VARIABLE error OUTPUT_QUIET)
+  set(${result_var} ${result} PARENT_SCOPE)
+  set(${stderr_var} "${error}" PARENT_SCOPE)
+endfunction()
+
+function(expect_rejected expected_message)
+  run_sim(result error ${ARGN})
+  if(NOT result EQUAL 2)
+    message(FATAL_ERROR "mu_sim ${ARGN}: exit code ${result}, expected 2\n${error}")
+  endif()
+  string(FIND "${error}" "${expected_message}" found)
+  if(found EQUAL -1)
+    message(FATAL_ERROR "mu_sim ${ARGN}: message lacks \"${expected_message}\":\n${error}")
+  endif()
+endfunction()
+
+function(expect_ok)
+  run_sim(result error ${ARGN})
+  if(NOT result EQUAL 0)
+    message(FATAL_ERROR "mu_sim ${ARGN}: exit code ${result}\n${error}")
+  endif()
+endfunction()
+
+set(straight ${LIBRARY}/paper_straight_braking.json)
+file(REMOVE_RECURSE ${WORK})
+
+if(CASE STREQUAL "bad_input")
+  expect_rejected("kph_speed.json: driver.initial_speed: unit \"kph\" is not one of km/h, m/s"
+                  ${DATA}/kph_speed.json --road-mode consistent --out-dir ${WORK})
+  expect_rejected("--road-mode: \"wet\" is not one of consistent, lmu_scaled, kiencke"
+                  ${straight} --road-mode wet --out-dir ${WORK})
+  expect_rejected("--out-dir is required" ${straight} --road-mode consistent)
+  expect_rejected("--road-mode is required" ${straight} --out-dir ${WORK})
+  expect_rejected("no scenario file given" --road-mode consistent --out-dir ${WORK})
+  expect_rejected("unknown option --fast" ${straight} --road-mode consistent --out-dir ${WORK} --fast)
+  expect_rejected("--seed: \"-3\" is not a non-negative decimal integer"
+                  ${straight} --road-mode consistent --out-dir ${WORK} --seed -3)
+  expect_rejected("--seed needs a value" ${straight} --road-mode consistent --out-dir ${WORK} --seed)
+  expect_rejected("${WORK}/none.json: cannot open the file" ${WORK}/none.json --road-mode consistent --out-dir ${WORK})
+elseif(CASE STREQUAL "determinism")
+  expect_ok(${straight} --road-mode consistent --out-dir ${WORK}/a)
+  expect_ok(${straight} --road-mode consistent --out-dir ${WORK}/b)
+  expect_ok(${straight} --road-mode consistent --out-dir ${WORK}/c --seed 7)
+  foreach(file paper_straight_braking_consistent.log paper_straight_braking_consistent_truth.csv
+               paper_straight_braking_consistent_faults.csv)
+    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/a/${file} ${WORK}/b/${file} RESULT_VARIABLE differ)
+    if(differ)
+      message(FATAL_ERROR "two runs with the same seed differ in ${file}")
+    endif()
+  endforeach()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/a/paper_straight_braking_consistent.log
+                          ${WORK}/c/paper_straight_braking_consistent.log RESULT_VARIABLE differ)
+  if(NOT differ)
+    message(FATAL_ERROR "--seed 7 gave the same log as the scenario's seed")
+  endif()
+elseif(CASE STREQUAL "road_modes")
+  foreach(mode consistent lmu_scaled kiencke)
+    expect_ok(${LIBRARY}/iso7401_step_steer.json --road-mode ${mode} --out-dir ${WORK} --no-faults)
+    foreach(suffix .log _truth.csv _faults.csv)
+      if(NOT EXISTS ${WORK}/iso7401_step_steer_${mode}${suffix})
+        message(FATAL_ERROR "no ${WORK}/iso7401_step_steer_${mode}${suffix}")
+      endif()
+    endforeach()
+  endforeach()
+  expect_ok(${straight} --road-mode kiencke --out-dir ${WORK} --no-faults)
+  file(READ ${WORK}/paper_straight_braking_kiencke_faults.csv faults)
+  if(NOT faults STREQUAL "time_s,frame_id,kind,detail\n")
+    message(FATAL_ERROR "--no-faults still injected faults:\n${faults}")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/iso7401_step_steer_consistent_truth.csv
+                          ${WORK}/iso7401_step_steer_kiencke_truth.csv RESULT_VARIABLE differ)
+  if(NOT differ)
+    message(FATAL_ERROR "the road mode did not change the truth")
+  endif()
+else()
+  message(FATAL_ERROR "unknown CASE ${CASE}")
+endif()
