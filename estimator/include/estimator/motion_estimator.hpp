@@ -50,9 +50,13 @@ struct MotionEstimatorParams {
   // Largest correction rate [m/s^2] toward a trusted reference.
   Scalar max_correction_rate = math::lit<Scalar>(3.0L);
   // Largest correction rate [m/s^2] in the direction that wheel slip would pull (down under a
-  // rearward force, up under a forward one). It bounds the drift of an offset that was not learned; over a
-  // 0.8 g stop from 30 m/s (3.8 s) it costs 0.1 * 3.8 = 0.38 m/s plus noise.
-  Scalar slip_bridge_rate = math::lit<Scalar>(0.1L);
+  // rearward force, up under a forward one). Any pull there is a bias: with every wheel braking at a
+  // steady slip s, the wheels sit s v_x below the car, and the friction filter needs kappa to about
+  // 0.1 % at weak excitation (2 % slip), i.e. v_x to about 0.03 m/s at 100 km/h. So v_x is carried by
+  // a_x (offset removed) alone while the wheels slip, and the wheels correct it only from the
+  // physically impossible side. A positive value bounds the drift of an offset that was not learned,
+  // at the cost of that bias (0.1 m/s^2 costs 0.38 m/s over a 0.8 g stop from 30 m/s).
+  Scalar slip_bridge_rate = math::lit<Scalar>(0.0L);
   // |a_x - b| above which the net longitudinal tyre force counts as rearward or forward [m/s^2].
   Scalar accel_mode_threshold = math::lit<Scalar>(0.3L);
   // A reference further than max(abs, rel |v_x|) from v_x in the slip direction is reported as slip;

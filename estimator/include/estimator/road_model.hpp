@@ -141,8 +141,8 @@ CurvePeak<Scalar> curve_peak(const BurckhardtRoad<Scalar>& road, Scalar speed = 
 // < 0 braking (method.md 1.2, "unified definition"); lateral is s_S with the sign of alpha.
 template <typename Scalar>
 struct KienckeSlip {
-  Scalar longitudinal;
-  Scalar lateral;
+  Scalar longitudinal = Scalar(0);
+  Scalar lateral = Scalar(0);
 };
 
 // wheel_centre_speed: |v_w| >= 0 along the direction of travel; circumferential_speed: omega * r.

@@ -15,6 +15,9 @@ namespace mu::est {
 enum Wheel : std::size_t { kFrontLeft = 0, kFrontRight = 1, kRearLeft = 2, kRearRight = 3 };
 inline constexpr std::size_t kNumWheels = 4;
 
+// The friction filter's state: mu_x FL FR RL RR, then mu_y FL FR RL RR.
+inline constexpr int kFrictionStates = 2 * static_cast<int>(kNumWheels);
+
 template <typename Scalar>
 using PerWheel = std::array<Scalar, kNumWheels>;
 

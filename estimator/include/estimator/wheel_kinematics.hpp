@@ -10,6 +10,7 @@
 
 #include <cstddef>
 
+#include "estimator/road_model.hpp"  // KienckeSlip
 #include "estimator/scalar_math.hpp"
 #include "estimator/types.hpp"
 #include "estimator/vehicle_model.hpp"
@@ -67,18 +68,12 @@ Scalar slip_ratio(Scalar circumferential_speed, Scalar wheel_long_velocity, Scal
          math::max(math::abs(wheel_long_velocity), speed_floor);
 }
 
-template <typename Scalar>
-struct KienckeSlip {
-  Scalar longitudinal = Scalar(0);  // s_L, in [-1, 1], sign of kappa
-  Scalar lateral = Scalar(0);       // s_S, sign of alpha
-};
-
 // Kiencke (18)-(19). The branch compares the tread speed with the wheel-centre speed along the
 // heading, both measured in the direction of travel (u = |v_cx|, w = omega R sign(v_cx)):
 //   braking (w <= u): s_L = (u - w) / u,  s_S = v_w sin(alpha) / v_w
 //   driving (w >  u): s_L = (w - u) / w,  s_S = v_w sin(alpha) / w
-// with v_w sin(alpha) = -v_cy. s_L is clamped to [-1, 1], the domain of the Burckhardt curve: a wheel
-// turning against the travel direction would otherwise exceed it.
+// with v_w sin(alpha) = -v_cy. Here s_L is in [-1, 1] with the sign of kappa. It is clamped to [-1, 1], the
+// domain of the Burckhardt curve: a wheel turning against the travel direction would otherwise exceed it.
 template <typename Scalar>
 KienckeSlip<Scalar> kiencke_slip(Scalar circumferential_speed, PlaneVector<Scalar> wheel_velocity,
                                  Scalar speed_floor) {

@@ -1,0 +1,389 @@
+#pragma once
+// The estimator task's whole computation for one 10 ms step (method.md 7.1):
+//   plausibility -> motion pre-estimation (v_x, v_y) -> wheel kinematics and loads -> normalised tyre
+//   forces -> friction filter (UKF over 8 peak coefficients) -> fusion (36) -> status.
+// Pure computation: no I/O, no clock, no heap. The firmware conditions CAN signals into
+// EstimatorInputs and encodes EstimatorOutput into the output frames.
+//
+// Status rules, evaluated in this order every step (README "Status"):
+//   Fault      a numerical failure in the filter (Cholesky failure, covariance reset, non-finite
+//              result) within the last fault_recovery_steps steps; the estimate is held.
+//   Degraded   a required input (a_x, a_y, yaw rate, steering angle, two wheel speeds, a valid v_x)
+//              is missing or implausible this step; the last estimate is held, nothing is learned.
+//   Init       no step with all required inputs since power-up.
+//   NotExcited no coefficient has been excited since power-up or the last reset: no estimate.
+//   Converging an estimate exists but its 5..95 % band is wider than valid_max_band_width, or it has
+//              been excited for less than min_informed_time in total.
+//   Valid      otherwise.
+
+#include <cstdint>
+
+#include "estimator/calibration.hpp"
+#include "estimator/friction_filter.hpp"
+#include "estimator/fusion.hpp"
+#include "estimator/input_guard.hpp"
+#include "estimator/motion_estimator.hpp"
+#include "estimator/normalisation.hpp"
+#include "estimator/scalar_math.hpp"
+#include "estimator/tyre_model.hpp"
+#include "estimator/vehicle_model.hpp"
+#include "estimator/wheel_kinematics.hpp"
+
+namespace mu::est {
+
+// The codes of MUE_Status and MUE_Source (can_matrix.md).
+enum class EstimatorStatus : std::uint8_t {
+  kInit = 0,
+  kNotExcited = 1,
+  kConverging = 2,
+  kValid = 3,
+  kDegraded = 4,
+  kFault = 5,
+};
+enum class EstimateSource : std::uint8_t { kPriorOrHeld = 0, kLongitudinal = 1, kLateral = 2, kCombined = 3 };
+
+template <typename Scalar>
+struct EstimatorOutput {
+  EstimatorStatus status = EstimatorStatus::kInit;
+  bool has_estimate = false;  // mu_peak and its bounds mean something (otherwise publish SNA)
+  Scalar mu_peak = Scalar(0);
+  Scalar mu_lower = Scalar(0);  // 5 % bound
+  Scalar mu_upper = Scalar(0);  // 95 % bound
+  std::uint8_t road_class = 0;  // MUE_RoadClass code, 0 unknown
+  EstimateSource source = EstimateSource::kPriorOrHeld;
+  Scalar excitation = Scalar(0);  // largest normalised tyre utilisation of the step, 0..1
+  PerWheel<Scalar> mu_x{};
+  PerWheel<Scalar> mu_y{};
+  PerWheel<bool> wheel_informed{};
+  PerWheel<Scalar> optimal_slip{};
+  Scalar mu_x_opt = Scalar(0);
+  Scalar mu_y_opt = Scalar(0);
+  // Diagnostics, and the intermediate signals the evaluator plots.
+  std::uint32_t filter_resets = 0;  // covariance resets + re-inflations since power-up
+  std::uint16_t input_faults = 0;   // InputFault bits of this step
+  Scalar nis = Scalar(0);
+  Scalar long_velocity = Scalar(0);
+  Scalar lat_velocity = Scalar(0);
+  bool long_velocity_valid = false;
+  PerWheel<Scalar> slip_ratio{};
+  PerWheel<Scalar> slip_angle{};
+  PerWheel<Scalar> normal_force{};
+};
+
+template <typename Scalar>
+class MuEstimator {
+ public:
+  // Precondition: validate(calibration) == CalibrationError::kNone (the firmware checks it).
+  explicit MuEstimator(const Calibration<Scalar>& calibration)
+      : calibration_(calibration),
+        roads_(typical_roads(calibration)),
+        tyre_(calibration.tyre),
+        guard_(calibration.limits),
+        motion_(calibration.vehicle, calibration.motion),
+        kinematics_(calibration.vehicle),
+        friction_(calibration),
+        adjacent_(roads_, calibration.adjacent_road_margin) {}
+
+  // Forget everything learned about the road (user-triggered re-learn, or after a fault).
+  void reset() {
+    friction_.reset();
+    adjacent_.reset();
+  }
+
+  const EstimatorOutput<Scalar>& step(const EstimatorInputs<Scalar>& raw_inputs) {
+    const EstimatorInputs<Scalar> in = guard_.check(raw_inputs, output_.long_velocity);
+    output_.input_faults = guard_.faults();
+    const Scalar dt = math::clamp(in.dt, calibration_.motion.dt_min, calibration_.motion.dt_max);
+    const Scalar steer = road_wheel_angle(calibration_.vehicle, in.steering_wheel_angle.value);
+    const MotionEstimate<Scalar>& motion = motion_.update(motion_inputs(in, steer, dt));
+    output_.long_velocity = motion.long_velocity;
+    output_.lat_velocity = motion.lat_velocity;
+    output_.long_velocity_valid = motion.long_velocity_valid;
+
+    if (!required_inputs_usable(in) || !motion.long_velocity_valid) {
+      forget_derivatives();
+      forget_stale_motion();
+      finish(EstimatorStatus::kDegraded);
+      return output_;
+    }
+    had_usable_inputs_ = true;
+    unusable_steps_ = 0;
+
+    const BodyMotion<Scalar> body{motion.long_velocity, motion.lat_velocity, in.yaw_rate.value};
+    const WheelSlips<Scalar> slips = kinematics_.update(body, steer, in.wheel_speed);
+    const WheelLoads<Scalar> loads =
+        wheel_loads(calibration_.vehicle, in.long_accel.value, in.lat_accel.value);
+    const Measured<Scalar> yaw_accel =
+        yaw_accel_.update(in.yaw_rate, dt, calibration_.filter.yaw_accel_cutoff);
+    record_kinematics(slips, loads);
+
+    FrictionStepResult<Scalar> learned;
+    const bool moving =
+        !slips.low_speed && math::abs(motion.long_velocity) >= calibration_.excitation.min_speed;
+    if (moving) {
+      const FrictionMeasurement<Scalar> measurement =
+          friction_measurement(in, steer, dt, slips, loads, yaw_accel);
+      learned = friction_.step(measurement, dt);
+      output_.excitation = excitation(measurement);
+      output_.nis = learned.nis;
+    } else {
+      output_.excitation = Scalar(0);
+      for (FilteredDerivative& wheel : wheel_accel_) {
+        wheel.forget();  // a stale sample from before the stop would give one huge derivative
+      }
+    }
+    note_filter_health(learned);
+    output_.source = source(learned);
+    publish_estimate(slips, loads);
+    finish(EstimatorStatus::kValid);
+    return output_;
+  }
+
+  const EstimatorOutput<Scalar>& output() const { return output_; }
+  const FrictionFilter<Scalar>& friction_filter() const { return friction_; }
+
+ private:
+  // A first-order low-pass derivative, valid from the second valid sample on.
+  class FilteredDerivative {
+   public:
+    Measured<Scalar> update(const Measured<Scalar>& signal, Scalar dt, Scalar cutoff_hz) {
+      if (!signal.valid) {
+        forget();
+        return {Scalar(0), false};
+      }
+      if (has_previous_) {
+        const Scalar raw = (signal.value - previous_) / dt;
+        const Scalar blend = Scalar(1) - math::exp(-Scalar(2) * math::pi<Scalar>() * cutoff_hz * dt);
+        derivative_ += blend * (raw - derivative_);
+        valid_ = true;
+      }
+      previous_ = signal.value;
+      has_previous_ = true;
+      return {derivative_, valid_};
+    }
+    void forget() {
+      has_previous_ = false;
+      valid_ = false;
+      derivative_ = Scalar(0);
+    }
+
+   private:
+    Scalar previous_ = Scalar(0);
+    Scalar derivative_ = Scalar(0);
+    bool has_previous_ = false;
+    bool valid_ = false;
+  };
+
+  static bool required_inputs_usable(const EstimatorInputs<Scalar>& in) {
+    std::size_t wheels = 0;
+    for (const Measured<Scalar>& speed : in.wheel_speed) {
+      wheels += speed.valid ? 1u : 0u;
+    }
+    return in.long_accel.valid && in.lat_accel.valid && in.yaw_rate.valid && in.steering_wheel_angle.valid &&
+           wheels >= 2u && math::is_finite(in.dt) && in.dt > Scalar(0);
+  }
+
+  MotionInputs<Scalar> motion_inputs(const EstimatorInputs<Scalar>& in, Scalar steer, Scalar dt) const {
+    MotionInputs<Scalar> motion;
+    motion.wheel_speed = in.wheel_speed;
+    motion.long_accel = in.long_accel;
+    motion.lat_accel = in.lat_accel;
+    motion.yaw_rate = in.yaw_rate;
+    motion.steer_angle = {steer, in.steering_wheel_angle.valid};
+    motion.ins_lat_velocity = in.ins_lat_velocity;
+    motion.dt = dt;
+    return motion;
+  }
+
+  void forget_derivatives() {
+    yaw_accel_.forget();
+    for (FilteredDerivative& wheel : wheel_accel_) {
+      wheel.forget();
+    }
+  }
+
+  // After a gap longer than a_x integration can bridge, the held v_x is stale (the car kept braking or
+  // accelerating meanwhile) and, with every wheel slipping, the wheels cannot pull it back. Start the
+  // pre-estimation afresh from the wheels instead; the friction estimate itself is kept.
+  void forget_stale_motion() {
+    const Scalar gap = static_cast<Scalar>(++unusable_steps_) * calibration_.nominal_dt;
+    if (gap > calibration_.motion.dead_reckoning_max_time) {
+      motion_ = MotionEstimator<Scalar>(calibration_.vehicle, calibration_.motion);
+    }
+  }
+
+  void record_kinematics(const WheelSlips<Scalar>& slips, const WheelLoads<Scalar>& loads) {
+    output_.slip_ratio = slips.slip_ratio;
+    output_.slip_angle = slips.slip_angle;
+    output_.normal_force = loads.normal_force;
+  }
+
+  FrictionMeasurement<Scalar> friction_measurement(const EstimatorInputs<Scalar>& in, Scalar steer, Scalar dt,
+                                                   const WheelSlips<Scalar>& slips,
+                                                   const WheelLoads<Scalar>& loads,
+                                                   const Measured<Scalar>& yaw_accel) {
+    const VehicleParams<Scalar>& vehicle = calibration_.vehicle;
+    const Scalar speed = output_.long_velocity;
+    const Scalar drag = math::lit<Scalar>(0.5L) * calibration_.air_density * calibration_.aero_drag_area *
+                        speed * math::abs(speed);
+    FrictionMeasurement<Scalar> m;
+    m.measured.longitudinal = in.long_accel.value + drag / vehicle.mass;
+    m.measured.lateral = in.lat_accel.value;
+    m.measured.yaw = yaw_accel.value;
+    m.yaw_accel_valid = yaw_accel.valid;
+    m.front_steer_angle = steer;
+    m.normal_force = loads.normal_force;
+    m.slip_ratio = slips.slip_ratio;
+    m.slip_angle = slips.slip_angle;
+    const Scalar reference_peak = adjacent_.selected().peak.mu;
+    for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
+      const bool usable = slips.slip_ratio_valid[wheel] && slips.slip_angle_valid[wheel];
+      m.normalised_force[wheel] =
+          usable ? normalised_forces(tyre_, slips.slip_ratio[wheel], slips.slip_angle[wheel],
+                                     loads.normal_force[wheel], calibration_.normaliser, reference_peak)
+                 : TyreForces<Scalar>{Scalar(0), Scalar(0)};
+      m.wheel_long_force[wheel] = wheel_force(in, wheel, dt, usable);
+    }
+    return m;
+  }
+
+  // F_x = (T - J omega') / R_e from the wheel's spin equation, when PT_WheelTorques is present.
+  Measured<Scalar> wheel_force(const EstimatorInputs<Scalar>& in, std::size_t wheel, Scalar dt, bool usable) {
+    const VehicleParams<Scalar>& vehicle = calibration_.vehicle;
+    const Measured<Scalar> spin{in.wheel_speed[wheel].value / vehicle.rolling_radius,
+                                in.wheel_speed[wheel].valid};
+    const Measured<Scalar> spin_accel =
+        wheel_accel_[wheel].update(spin, dt, calibration_.filter.wheel_accel_cutoff);
+    const Measured<Scalar>& torque = in.wheel_torque[wheel];
+    if (!usable || !torque.valid || !spin_accel.valid) {
+      return {Scalar(0), false};
+    }
+    return {(torque.value - vehicle.wheel_inertia * spin_accel.value) / vehicle.rolling_radius, true};
+  }
+
+  static Scalar excitation(const FrictionMeasurement<Scalar>& m) {
+    Scalar largest = Scalar(0);
+    for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
+      const TyreForces<Scalar>& f = m.normalised_force[wheel];
+      const Scalar load = m.normal_force[wheel];
+      if (load > Scalar(0)) {
+        largest = math::max(largest, math::sqrt(f.fx * f.fx + f.fy * f.fy) / load);
+      }
+    }
+    return math::clamp(largest, Scalar(0), Scalar(1));
+  }
+
+  static bool any(const PerWheel<bool>& flags) { return flags[0] || flags[1] || flags[2] || flags[3]; }
+
+  static EstimateSource source(const FrictionStepResult<Scalar>& learned) {
+    if (!learned.updated) {
+      return EstimateSource::kPriorOrHeld;
+    }
+    const bool longitudinal = any(learned.excited_x);
+    const bool lateral = any(learned.excited_y);
+    if (longitudinal && lateral) {
+      return EstimateSource::kCombined;
+    }
+    return longitudinal ? EstimateSource::kLongitudinal : EstimateSource::kLateral;
+  }
+
+  void note_filter_health(const FrictionStepResult<Scalar>& learned) {
+    const UkfStatus& s = learned.status;
+    const bool fault = s.has(UkfFlag::kCholeskyFailed) || s.has(UkfFlag::kCovarianceReset) ||
+                       s.has(UkfFlag::kNonFiniteResult) || s.has(UkfFlag::kResetSuppressed);
+    if (fault) {
+      fault_steps_left_ = calibration_.status.fault_recovery_steps;
+    } else if (fault_steps_left_ > 0u) {
+      --fault_steps_left_;
+    }
+    output_.filter_resets = friction_.counters().covariance_resets + friction_.reinflations();
+  }
+
+  void publish_estimate(const WheelSlips<Scalar>& slips, const WheelLoads<Scalar>& loads) {
+    PerWheel<WheelFusionInput<Scalar>> wheels{};
+    for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
+      wheels[wheel].slip_angle = slips.slip_angle[wheel];
+      wheels[wheel].kiencke_long = slips.kiencke_long[wheel];
+      wheels[wheel].kiencke_lat = slips.kiencke_lat[wheel];
+      wheels[wheel].normal_force = loads.normal_force[wheel];
+      wheels[wheel].informed = friction_.informed(wheel);
+    }
+    const FrictionState<Scalar>& x = friction_.state();
+    const FusedEstimate<Scalar> fused = fuse(calibration_.fusion, calibration_.wheel_combination,
+                                             adjacent_.selected(), x, friction_.covariance(), wheels);
+    for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
+      output_.mu_x[wheel] = x(mu_x_index(wheel));
+      output_.mu_y[wheel] = x(mu_y_index(wheel));
+      output_.wheel_informed[wheel] = wheels[wheel].informed;
+      output_.optimal_slip[wheel] = fused.wheel[wheel].optimal_slip;
+    }
+    output_.has_estimate = fused.available && math::is_finite(fused.mu_peak) && math::is_finite(fused.sigma);
+    if (!output_.has_estimate) {
+      return;
+    }
+    output_.mu_peak = fused.mu_peak;
+    output_.mu_lower = fused.mu_lower;
+    output_.mu_upper = fused.mu_upper;
+    output_.mu_x_opt = fused.mu_x_opt;
+    output_.mu_y_opt = fused.mu_y_opt;
+    output_.road_class = can_road_class(roads_[roads_.nearest(fused.mu_peak)].road.id);
+    adjacent_.update(fused.mu_peak);
+  }
+
+  // `candidate` is what the inputs allow (Degraded, or Valid when they were fine); the rules in the
+  // header comment refine it.
+  void finish(EstimatorStatus candidate) {
+    const Scalar band = output_.mu_upper - output_.mu_lower;
+    if (fault_steps_left_ > 0u) {
+      output_.status = EstimatorStatus::kFault;
+    } else if (candidate == EstimatorStatus::kDegraded) {
+      output_.status = EstimatorStatus::kDegraded;
+      output_.source = EstimateSource::kPriorOrHeld;
+    } else if (!had_usable_inputs_) {
+      output_.status = EstimatorStatus::kInit;
+    } else if (!friction_.any_informed() || !output_.has_estimate) {
+      output_.status = EstimatorStatus::kNotExcited;
+      output_.has_estimate = false;
+    } else if (!(band <= calibration_.status.valid_max_band_width) ||
+               friction_.informed_time() < calibration_.status.min_informed_time) {
+      output_.status = EstimatorStatus::kConverging;
+    } else {
+      output_.status = EstimatorStatus::kValid;
+    }
+  }
+
+  Calibration<Scalar> calibration_;
+  TypicalRoadSet<Scalar> roads_;
+  SelectedTyre<Scalar> tyre_;
+  InputGuard<Scalar> guard_;
+  MotionEstimator<Scalar> motion_;
+  WheelKinematics<Scalar> kinematics_;
+  FrictionFilter<Scalar> friction_;
+  AdjacentRoadSelector<Scalar> adjacent_;
+  FilteredDerivative yaw_accel_{};
+  PerWheel<FilteredDerivative> wheel_accel_{};
+  EstimatorOutput<Scalar> output_{};
+  std::uint32_t fault_steps_left_ = 0;
+  std::uint32_t unusable_steps_ = 0;
+  bool had_usable_inputs_ = false;
+};
+
+inline const char* to_string(EstimatorStatus status) {
+  switch (status) {
+    case EstimatorStatus::kInit:
+      return "Init";
+    case EstimatorStatus::kNotExcited:
+      return "NotExcited";
+    case EstimatorStatus::kConverging:
+      return "Converging";
+    case EstimatorStatus::kValid:
+      return "Valid";
+    case EstimatorStatus::kDegraded:
+      return "Degraded";
+    case EstimatorStatus::kFault:
+      return "Fault";
+  }
+  return "?";
+}
+
+}  // namespace mu::est

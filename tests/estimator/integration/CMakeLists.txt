@@ -1,0 +1,2 @@
+mu_add_gtest(estimator_integration_tests SOURCES estimator_integration_test.cpp LIBS mu_estimator)
+mu_add_gtest(estimator_no_alloc_tests SOURCES estimator_no_alloc_test.cpp LIBS mu_estimator)
