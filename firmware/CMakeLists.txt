@@ -1,4 +1,5 @@
 # The ECU application. For now: the Cortex-M start-up, board linker scripts and an on-target codec self-test.
+add_subdirectory(app)
 
 if(MU_TARGET_BUILD)
   string(REPLACE "-" "_" board ${MU_QEMU_MACHINE})

@@ -11,4 +11,11 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_library(mu_canlog_stdio STATIC src/stdio_stream.cpp)
   target_include_directories(mu_canlog_stdio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(mu_canlog_stdio PRIVATE mu_warnings)
+
+  # Calibration file loader (JSON): host tools and tests read est::Calibration from a file; the target
+  # keeps the compiled-in defaults.
+  find_package(nlohmann_json 3 REQUIRED)
+  add_library(mu_calibration_json STATIC src/calibration_json.cpp)
+  target_include_directories(mu_calibration_json PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(mu_calibration_json PUBLIC mu_estimator PRIVATE nlohmann_json::nlohmann_json mu_warnings)
 endif()

@@ -1,0 +1,189 @@
+#include "app/ecu.hpp"
+
+#include <array>
+
+#include "app/conditioning.hpp"
+#include "app/saturating.hpp"
+#include "mu_ecu_dbc.hpp"
+
+namespace mu::fw {
+namespace {
+
+constexpr std::uint32_t kEstimatorPeriodMs = 10;
+constexpr std::uint32_t kDiagnosticsPeriodMs = can::MUE_Diagnostics::kCycleTimeMs;
+
+// A task must complete before its next release.
+constexpr TaskConfig task(std::uint32_t period_ms, std::uint32_t offset_ms) {
+  return TaskConfig{period_ms, offset_ms, period_ms * 1000u};
+}
+
+// The estimator owns the ticks 0 mod 10 (after that tick's drain); each output frame gets a tick of its
+// own in between, 0x300 right after the step so that its latency is one tick.
+constexpr std::array<TaskConfig, kEcuTaskCount> kTaskTable = {
+    task(1, 0),                                          // kRxDrain
+    task(kEstimatorPeriodMs, 0),                         // kEstimator
+    task(can::MUE_RoadFriction::kCycleTimeMs, 1),        // kTxRoadFriction
+    task(can::MUE_WheelMuLong::kCycleTimeMs, 3),         // kTxWheelMuLong
+    task(can::MUE_WheelMuLat::kCycleTimeMs, 5),          // kTxWheelMuLat
+    task(can::MUE_OptimalUtilization::kCycleTimeMs, 7),  // kTxOptimalUtilization
+    task(kDiagnosticsPeriodMs, 9),                       // kDiagnostics
+};
+
+constexpr bool table_is_consistent() {
+  for (const TaskConfig& row : kTaskTable) {
+    if (row.period_ticks == 0u || row.offset_ticks >= row.period_ticks) {
+      return false;
+    }
+  }
+  return true;
+}
+static_assert(table_is_consistent(), "every task needs a period and an offset inside it");
+static_assert(kTaskTable.size() <= Scheduler::kMaxTasks);
+
+// Longest dt handed to the estimator; it clamps dt itself, this only keeps the conversion in range.
+constexpr std::int64_t kMaxStepGapUs = 10000000;
+
+}  // namespace
+
+Ecu::Ecu(hal::CanPort& port, const hal::Clock& clock, const hal::CycleCounter& cycles,
+         const est::Calibration<float>& calibration)
+    : port_(port),
+      clock_(clock),
+      cycles_(cycles),
+      calibration_error_(est::validate(calibration)),
+      nominal_dt_(calibration.nominal_dt),
+      estimator_(calibration_error_ == est::CalibrationError::kNone ? calibration
+                                                                    : est::Calibration<float>{}),
+      scheduler_(kTaskTable.data(), kTaskTable.size(), cycles),
+      publisher_(port) {
+  if (calibration_error_ != est::CalibrationError::kNone) {
+    published_ = published_without_estimate(NoEstimateReason::kCalibrationRejected);
+  }
+  diagnostics_.calibration_error = calibration_error_;
+  refresh_diagnostics();
+}
+
+void Ecu::tick() {
+  const std::int64_t now_us = clock_.now_us();
+  if (!started_) {
+    rx_.start(now_us);
+    started_ = true;
+  }
+  scheduler_.tick(now_us, *this);
+}
+
+void Ecu::run_task(std::size_t index, std::int64_t now_us) {
+  switch (static_cast<EcuTask>(index)) {
+    case EcuTask::kRxDrain:
+      drain(now_us);
+      break;
+    case EcuTask::kEstimator:
+      run_estimator(now_us);
+      break;
+    case EcuTask::kTxRoadFriction:
+      publisher_.send(encode_road_friction(published_));
+      break;
+    case EcuTask::kTxWheelMuLong:
+      publisher_.send(encode_wheel_mu_long(published_));
+      break;
+    case EcuTask::kTxWheelMuLat:
+      publisher_.send(encode_wheel_mu_lat(published_));
+      break;
+    case EcuTask::kTxOptimalUtilization:
+      publisher_.send(encode_optimal_utilization(published_));
+      break;
+    case EcuTask::kDiagnostics:
+      send_diagnostics();
+      break;
+  }
+}
+
+void Ecu::drain(std::int64_t now_us) {
+  hal::RxFrame received{};
+  std::size_t taken = 0;
+  while (taken < kMaxFramesPerDrain && port_.receive(received)) {
+    rx_.receive(received.frame, now_us);
+    ++taken;
+  }
+  if (taken == kMaxFramesPerDrain) {
+    saturating_increment(diagnostics_.drain_limit_hits);
+  }
+  rx_.update(now_us);
+}
+
+void Ecu::run_estimator(std::int64_t now_us) {
+  if (calibration_error_ != est::CalibrationError::kNone) {
+    refresh_diagnostics();
+    return;
+  }
+  if (rx_.waiting_for_required()) {
+    published_ = published_without_estimate(NoEstimateReason::kWaitingForInputs);
+    refresh_diagnostics();
+    return;
+  }
+  const est::EstimatorInputs<float> inputs = condition(rx_.snapshot(), step_dt(now_us));
+  const std::uint32_t start = cycles_.now();
+  const Estimate& estimate = estimator_.step(inputs);
+  const std::uint32_t step_us = cycles_to_us(cycles_.now() - start, cycles_.ticks_per_second());
+  diagnostics_.step_time_last_us = step_us;
+  diagnostics_.step_time_max_us =
+      step_us > diagnostics_.step_time_max_us ? step_us : diagnostics_.step_time_max_us;
+  saturating_increment(diagnostics_.estimator_steps);
+  published_ = published_from(estimate);
+  refresh_diagnostics();
+}
+
+// dt from the clock; the first step has no predecessor and takes the nominal period.
+float Ecu::step_dt(std::int64_t now_us) {
+  const std::int64_t gap_us = now_us - last_step_us_;
+  const bool measured = stepped_;
+  last_step_us_ = now_us;
+  stepped_ = true;
+  if (!measured) {
+    return nominal_dt_;
+  }
+  const std::int64_t bounded = gap_us < 0 ? 0 : (gap_us > kMaxStepGapUs ? kMaxStepGapUs : gap_us);
+  return static_cast<float>(static_cast<std::int32_t>(bounded)) * 1e-6f;
+}
+
+void Ecu::send_diagnostics() {
+  DiagnosticsContent content;
+  for (std::size_t i = 0; i < kInputFrameCount; ++i) {
+    content.rx[i] = rx_.take_reported_code(static_cast<InputFrame>(i));
+    diagnostics_.rx[i].reported = content.rx[i];
+  }
+  content.filter_resets = estimator_.output().filter_resets;
+  content.task_overruns = scheduler_.stats().timing_fault_ticks;
+  content.cpu_load_max_permille = scheduler_.stats().cpu_load_max_permille;
+  content.step_time_max_us = diagnostics_.step_time_max_us;
+  publisher_.send(encode_diagnostics(content));
+  refresh_diagnostics();
+}
+
+void Ecu::refresh_diagnostics() {
+  EcuDiagnostics& d = diagnostics_;
+  d.status = published_.status;
+  d.estimate_available = published_.estimate_available;
+  d.mu_peak = published_.mu_peak;
+  d.mu_lower = published_.mu_lower;
+  d.mu_upper = published_.mu_upper;
+  d.excitation_available = published_.excitation_available;
+  d.excitation = published_.excitation;
+  for (std::size_t i = 0; i < kInputFrameCount; ++i) {
+    const RxMonitor& monitor = rx_.monitor(static_cast<InputFrame>(i));
+    d.rx[i].code = monitor.code();
+    d.rx[i].counters = monitor.counters();
+  }
+  d.ignored_frames = rx_.ignored_frames();
+  d.error_frames = rx_.error_frames();
+  d.tx = publisher_.counters();
+  d.bus_state = port_.state();
+  d.scheduler = scheduler_.stats();
+  for (std::size_t i = 0; i < kEcuTaskCount; ++i) {
+    d.tasks[i] = scheduler_.task(i);
+  }
+  d.filter_resets = estimator_.output().filter_resets;
+  d.input_faults = estimator_.output().input_faults;
+}
+
+}  // namespace mu::fw

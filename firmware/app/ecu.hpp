@@ -1,0 +1,60 @@
+#pragma once
+// The ECU application: a 1 ms cyclic executive that drains the CAN receive queue every tick, runs the
+// estimator every 10 ms on the conditioned inputs, and publishes the five output frames at their cycles
+// (can_matrix.md). All state is inside the object (no heap), so the target keeps it as one static object.
+//
+//   port -> RxInputs (E2E, deadlines, SNA/qualifier/range) -> condition() -> MuEstimator<float>::step
+//        -> published_from() (DEGRADED_MODES.md) -> Publisher (codec, E2E) -> port
+
+#include <cstdint>
+
+#include "app/degraded_modes.hpp"
+#include "app/diagnostics.hpp"
+#include "app/publisher.hpp"
+#include "app/rx_inputs.hpp"
+#include "app/scheduler.hpp"
+#include "estimator/calibration.hpp"
+#include "estimator/mu_estimator.hpp"
+#include "hal/can_port.hpp"
+
+namespace mu::fw {
+
+class Ecu final : private TaskRunner {
+ public:
+  // At most this many frames per drain: a flooded bus cannot starve the tick; the rest waits for the next.
+  static constexpr std::size_t kMaxFramesPerDrain = 32;
+
+  // A calibration that est::validate() refuses is not used: the ECU reports Fault with SNA estimates.
+  Ecu(hal::CanPort& port, const hal::Clock& clock, const hal::CycleCounter& cycles,
+      const est::Calibration<float>& calibration);
+
+  // Call once per 1 ms of clock time.
+  void tick();
+
+  const EcuDiagnostics& diagnostics() const { return diagnostics_; }
+
+ private:
+  void run_task(std::size_t index, std::int64_t now_us) override;
+  void drain(std::int64_t now_us);
+  void run_estimator(std::int64_t now_us);
+  float step_dt(std::int64_t now_us);
+  void send_diagnostics();
+  void refresh_diagnostics();
+
+  hal::CanPort& port_;
+  const hal::Clock& clock_;
+  const hal::CycleCounter& cycles_;
+  est::CalibrationError calibration_error_;
+  float nominal_dt_;
+  est::MuEstimator<float> estimator_;
+  Scheduler scheduler_;
+  RxInputs rx_{};
+  Publisher publisher_;
+  PublishedEstimate published_{};
+  EcuDiagnostics diagnostics_{};
+  std::int64_t last_step_us_ = 0;
+  bool stepped_ = false;
+  bool started_ = false;
+};
+
+}  // namespace mu::fw
