@@ -1,4 +1,4 @@
-foreach(d plant sensors scenario tools)
+foreach(d plant sensors scenario tools eval baseline eval_tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${d}/CMakeLists.txt)
     add_subdirectory(${d})
   endif()
