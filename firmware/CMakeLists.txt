@@ -21,3 +21,7 @@ if(MU_TARGET_BUILD)
   mu_add_firmware(mu_fw_selftest selftest/codec_selftest.cpp)
   target_link_libraries(mu_fw_selftest PRIVATE mu_ecu_codec mu_e2e)
 endif()
+
+if(NOT MU_TARGET_BUILD)
+  add_subdirectory(host)
+endif()

@@ -19,3 +19,18 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_include_directories(mu_calibration_json PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(mu_calibration_json PUBLIC mu_estimator PRIVATE nlohmann_json::nlohmann_json mu_warnings)
 endif()
+
+# CAN ports. Replay runs on virtual time over ByteSource/ByteSink (host and target); the loopback is the
+# test double; SocketCAN and the POSIX clocks are the live host ECU's.
+add_library(mu_hal_replay STATIC src/replay_port.cpp)
+target_include_directories(mu_hal_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mu_hal_replay PUBLIC mu_canlog PRIVATE mu_warnings)
+
+add_library(mu_hal_loopback INTERFACE)
+target_include_directories(mu_hal_loopback INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_library(mu_hal_socketcan STATIC src/socketcan_port.cpp src/host_clock.cpp)
+  target_include_directories(mu_hal_socketcan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(mu_hal_socketcan PRIVATE mu_warnings)
+endif()

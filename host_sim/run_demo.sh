@@ -1,22 +1,35 @@
 #!/usr/bin/env bash
-# The main job. Today: builds the host tools, turns the CAN-matrix conformance vectors into a candump log
-# (one frame per 10 ms on can0) and decodes it through the generated codec and the E2E check, printing
-# one line per frame. Installs missing Debian packages first.
+# The main job: simulate the paper's four scenarios with the truth plant (road mode "consistent"),
+# replay each CAN log through the host ECU (mu_ecu --replay, the same firmware application as on the
+# target), replay it through the non-normalised baseline for comparison, score both against the truth
+# and draw the plots. Installs missing Debian packages first.
+#   MU_DEMO_OUT=DIR   where logs, tables and plots go (default build/demo)
+#   MU_ROAD_MODE=M    consistent (default), lmu_scaled or kiencke
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${MU_JOBS:-$(nproc)}
 out=${MU_DEMO_OUT:-build/demo}
+mode=${MU_ROAD_MODE:-consistent}
+scenarios=(paper_straight_braking paper_circle_braking paper_straight_35kph paper_half_circle_33m)
 
 bash toolchain/install-deps.sh host
-echo "=== building host tools (preset host) ==="
+echo "=== building the host tools (preset host) ==="
 cmake --preset host >/dev/null
-cmake --build --preset host -j "$jobs" --target mu_decode
+cmake --build --preset host -j "$jobs" --target mu_sim mu_ecu mu_baseline mu_eval mu_decode
+bin=build/host
+mkdir -p "$out/logs"
 
-mkdir -p "$out"
-log="$out/conformance_vectors.log"
-# TSV columns: message, can_id, counter, signals, payload hex. Header line skipped.
-awk -F'\t' 'NR > 1 && $1 != "" {
-  printf "(%010d.%06d) can0 %s#%s\n", 1700000000, (NR - 2) * 10000, toupper(substr($2, 3)), $5
-}' tests/contract/data/can_matrix_vectors.tsv > "$log"
-echo "=== $log: $(wc -l < "$log") frames; decoded: ==="
-build/host/can_dbc/mu_decode "$log"
+eval_args=()
+for scenario in "${scenarios[@]}"; do
+  stem="${scenario}_${mode}"
+  echo "=== $scenario ($mode): simulate, replay through mu_ecu and the baseline ==="
+  "$bin/host_sim/tools/mu_sim" "host_sim/scenario/library/$scenario.json" --road-mode "$mode" --out-dir "$out/logs"
+  "$bin/firmware/host/mu_ecu" --replay "$out/logs/$stem.log" --out "$out/logs/${stem}_ecu.log" --quiet
+  "$bin/host_sim/baseline/mu_baseline" "$out/logs/$stem.log" --out "$out/logs/${stem}_baseline.log" --estimator baseline
+  eval_args+=(--truth "$out/logs/${stem}_truth.csv" --log "$out/logs/${stem}_ecu.log" --estimator ecu
+              --truth "$out/logs/${stem}_truth.csv" --log "$out/logs/${stem}_baseline.log" --estimator baseline)
+done
+
+echo "=== results (mu_eval) ==="
+"$bin/host_sim/eval_tools/mu_eval" --out-dir "$out" "${eval_args[@]}"
+echo "tables: $out/results.md, $out/results.csv; plots: $out/plots/"

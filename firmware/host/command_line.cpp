@@ -1,0 +1,203 @@
+#include "command_line.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+#include <vector>
+
+namespace mu::host {
+
+const char* const kUsage =
+    "usage: mu_ecu --can IFACE [--duration SECONDS] [--rt-priority N] [--calib FILE] [--quiet]\n"
+    "       mu_ecu --replay IN.log --out OUT.log [--tx-interface NAME] [--calib FILE] [--quiet]\n"
+    "  --can IFACE        run live on a SocketCAN interface (e.g. vcan0, can0), 1 ms tick\n"
+    "  --duration SECONDS live only: stop after this long (default: run until SIGINT/SIGTERM)\n"
+    "  --rt-priority N    live only: run under SCHED_FIFO priority N (1..99) with memory locked\n"
+    "  --replay IN.log    run offline on a candump log, on the log's time, as fast as the CPU allows\n"
+    "  --out OUT.log      replay only: candump log of the ECU's output frames\n"
+    "  --tx-interface N   replay only: interface name written on the output lines (default can0)\n"
+    "  --calib FILE       calibration file (format mu_ecu-calibration-1); default: compiled-in\n"
+    "  --quiet            no status line per second on stderr\n"
+    "exit status: 0 done, 1 a file, interface or calibration could not be used, 2 bad command line\n";
+
+namespace {
+
+constexpr std::size_t kMaxLinuxInterfaceName = 15;  // IFNAMSIZ - 1
+constexpr std::size_t kMaxLogInterfaceName = 16;    // canlog::kMaxInterfaceLength
+constexpr double kMaxDurationSeconds = 1.0e6;
+constexpr int kMaxRtPriority = 99;  // sched_get_priority_max(SCHED_FIFO) on Linux
+
+// A whitespace-delimited token of printable ASCII, as candump writes interface names.
+bool is_token(const std::string& text, std::size_t max_length) {
+  if (text.empty() || text.size() > max_length) {
+    return false;
+  }
+  for (const char c : text) {
+    if (c <= ' ' || c >= '\x7F') {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool parse_seconds(const std::string& text, std::int64_t& out_us) {
+  if (text.empty() || text.find_first_not_of("0123456789.") != std::string::npos) {
+    return false;
+  }
+  char* end = nullptr;
+  errno = 0;
+  const double seconds = std::strtod(text.c_str(), &end);
+  if (errno != 0 || end != text.c_str() + text.size() || !(seconds > 0.0) || seconds > kMaxDurationSeconds) {
+    return false;
+  }
+  out_us = static_cast<std::int64_t>(std::llround(seconds * 1.0e6));
+  return out_us > 0;
+}
+
+bool parse_priority(const std::string& text, int& out) {
+  if (text.empty() || text.size() > 2U || text.find_first_not_of("0123456789") != std::string::npos) {
+    return false;
+  }
+  out = std::stoi(text);
+  return out >= 1 && out <= kMaxRtPriority;
+}
+
+class Parser {
+ public:
+  Parser(int argc, const char* const* argv) : words_(argv + 1, argv + argc) {}
+
+  bool run(Options& out, std::string& error) {
+    for (index_ = 0; index_ < words_.size(); ++index_) {
+      if (!take(words_[index_], out)) {
+        error = error_;
+        return false;
+      }
+    }
+    if (!check(out)) {
+      error = error_;
+      return false;
+    }
+    return true;
+  }
+
+ private:
+  bool fail(const std::string& message) {
+    error_ = message;
+    return false;
+  }
+
+  bool value(const std::string& option, std::string& out) {
+    if (index_ + 1U >= words_.size() || words_[index_ + 1U].empty()) {
+      return fail(option + " needs a value");
+    }
+    out = words_[++index_];
+    return true;
+  }
+
+  bool take(const std::string& word, Options& out) {
+    if (word == "--help" || word == "-h") {
+      help_ = true;
+      return true;
+    }
+    if (word.rfind("--", 0) != 0) {
+      return fail("unexpected argument \"" + word + "\"");
+    }
+    if (!seen_.insert(word).second) {
+      return fail(word + " given twice");
+    }
+    if (word == "--quiet") {
+      out.quiet = true;
+      return true;
+    }
+    if (word == "--can") {
+      return value(word, out.can_interface);
+    }
+    if (word == "--replay") {
+      return value(word, out.replay_path);
+    }
+    if (word == "--out") {
+      return value(word, out.out_path);
+    }
+    if (word == "--calib") {
+      return value(word, out.calibration_path);
+    }
+    if (word == "--tx-interface") {
+      return value(word, out.tx_interface);
+    }
+    if (word == "--duration") {
+      std::string text;
+      if (!value(word, text)) {
+        return false;
+      }
+      return parse_seconds(text, out.duration_us) ||
+             fail("--duration: \"" + text + "\" is not a positive number of seconds");
+    }
+    if (word == "--rt-priority") {
+      std::string text;
+      if (!value(word, text)) {
+        return false;
+      }
+      return parse_priority(text, out.rt_priority) ||
+             fail("--rt-priority: \"" + text + "\" is not a priority from 1 to 99");
+    }
+    return fail("unknown option " + word);
+  }
+
+  bool given(const char* option) const { return seen_.count(option) != 0U; }
+
+  bool check(Options& out) {
+    if (help_) {
+      out.mode = Mode::kHelp;
+      return true;
+    }
+    const bool live = given("--can");
+    const bool replay = given("--replay");
+    if (live == replay) {
+      return fail(live ? "--can and --replay exclude each other"
+                       : "give either --can IFACE or --replay IN.log");
+    }
+    if (live) {
+      out.mode = Mode::kLive;
+      for (const char* option : {"--out", "--tx-interface"}) {
+        if (given(option)) {
+          return fail(std::string(option) + " is for --replay only");
+        }
+      }
+      return is_token(out.can_interface, kMaxLinuxInterfaceName) ||
+             fail("--can: \"" + out.can_interface + "\" is not an interface name (1 to 15 characters)");
+    }
+    out.mode = Mode::kReplay;
+    if (given("--duration")) {
+      return fail("--duration is for --can only: a replay ends one second after the log's last frame");
+    }
+    if (given("--rt-priority")) {
+      return fail("--rt-priority is for --can only: a replay does not run on real time");
+    }
+    if (!given("--out")) {
+      return fail("--replay needs --out OUT.log");
+    }
+    return is_token(out.tx_interface, kMaxLogInterfaceName) ||
+           fail("--tx-interface: \"" + out.tx_interface + "\" is not an interface name (1 to 16 characters)");
+  }
+
+  std::vector<std::string> words_;
+  std::size_t index_ = 0;
+  std::set<std::string> seen_;
+  bool help_ = false;
+  std::string error_;
+};
+
+}  // namespace
+
+bool parse_command_line(int argc, const char* const* argv, Options& out, std::string& error) {
+  Options options;
+  Parser parser(argc, argv);
+  if (!parser.run(options, error)) {
+    return false;
+  }
+  out = options;
+  return true;
+}
+
+}  // namespace mu::host

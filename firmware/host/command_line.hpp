@@ -1,0 +1,28 @@
+#pragma once
+// The command line of mu_ecu, parsed into Options without touching any file or device.
+
+#include <cstdint>
+#include <string>
+
+namespace mu::host {
+
+enum class Mode : std::uint8_t { kLive, kReplay, kHelp };
+
+struct Options {
+  Mode mode = Mode::kHelp;
+  std::string can_interface;          // --can
+  std::string replay_path;            // --replay
+  std::string out_path;               // --out
+  std::string calibration_path;       // --calib; empty: the compiled-in calibration
+  std::string tx_interface = "can0";  // --tx-interface: interface name on the output log's lines
+  bool quiet = false;                 // --quiet: no status line per second
+  std::int64_t duration_us = 0;       // --duration (live): stop after this long; 0 = at SIGINT/SIGTERM
+  int rt_priority = 0;  // --rt-priority (live): SCHED_FIFO priority 1..99; 0 = normal scheduling
+};
+
+extern const char* const kUsage;
+
+// False with `error` set for anything that is not exactly one valid mode with its options.
+bool parse_command_line(int argc, const char* const* argv, Options& out, std::string& error);
+
+}  // namespace mu::host

@@ -1,0 +1,198 @@
+#include "replay_session.hpp"
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "app/ecu.hpp"
+#include "hal/stdio_stream.hpp"
+#include "status_line.hpp"
+
+namespace mu::host {
+namespace {
+
+// Malformed lines on stderr with their line numbers; after kMaxShown only the count goes on, so a log of
+// garbage cannot bury the summary.
+class MalformedLineReporter final : public canlog::DiagnosticSink {
+ public:
+  static constexpr std::size_t kMaxShown = 20;
+
+  explicit MalformedLineReporter(const std::string& path) : path_(path) {}
+
+  void report(const canlog::Diagnostic& diagnostic) override {
+    if (++reported_ > kMaxShown) {
+      return;
+    }
+    if (diagnostic.timestamp_backwards) {
+      std::fprintf(stderr, "mu_ecu: %s:%zu: timestamp goes backwards; frame used at the previous time\n",
+                   path_.c_str(), diagnostic.line);
+    } else {
+      std::fprintf(stderr, "mu_ecu: %s:%zu: malformed line skipped (%s)\n", path_.c_str(), diagnostic.line,
+                   canlog::to_string(diagnostic.error));
+    }
+    if (reported_ == kMaxShown) {
+      std::fprintf(stderr, "mu_ecu: %s: further line diagnostics not shown\n", path_.c_str());
+    }
+  }
+
+ private:
+  const std::string& path_;
+  std::size_t reported_ = 0;
+};
+
+// stdio streams that keep the errno of their first failure: the ECU's own work in between (libm) may
+// overwrite errno long before the session reports the failure.
+class RecordingSource final : public hal::ByteSource {
+ public:
+  explicit RecordingSource(std::FILE* file) : stdio_(file) {}
+
+  std::size_t read(char* buffer, std::size_t capacity) override {
+    const std::size_t count = stdio_.read(buffer, capacity);
+    if (count == 0U && error_ == 0 && stdio_.failed()) {
+      error_ = errno != 0 ? errno : EIO;
+    }
+    return count;
+  }
+  int error() const { return error_; }
+
+ private:
+  hal::StdioByteSource stdio_;
+  int error_ = 0;
+};
+
+class RecordingSink final : public hal::ByteSink {
+ public:
+  explicit RecordingSink(std::FILE* file) : stdio_(file) {}
+
+  bool write(const char* data, std::size_t length) override {
+    const bool written = stdio_.write(data, length);
+    if (!written && error_ == 0) {
+      error_ = errno != 0 ? errno : EIO;
+    }
+    return written;
+  }
+  int error() const { return error_; }
+
+ private:
+  hal::StdioByteSink stdio_;
+  int error_ = 0;
+};
+
+// Closes on every path out of the session.
+class File {
+ public:
+  File(const std::string& path, const char* mode) : file_(std::fopen(path.c_str(), mode)) {}
+  ~File() {
+    if (file_ != nullptr) {
+      static_cast<void>(std::fclose(file_));
+    }
+  }
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+
+  std::FILE* get() const { return file_; }
+  // Flushes and closes; false (errno set) when buffered output could not be written.
+  bool close() {
+    std::FILE* file = file_;
+    file_ = nullptr;
+    return std::fclose(file) == 0;
+  }
+
+ private:
+  std::FILE* file_;
+};
+
+int fail(const char* what, const std::string& path, int error_number) {
+  std::fprintf(stderr, "mu_ecu: %s '%s': %s\n", what, path.c_str(), std::strerror(error_number));
+  return 1;
+}
+
+void print_status(std::int64_t elapsed_us, const fw::EcuDiagnostics& diagnostics,
+                  const hal::ReplayPort& port) {
+  std::fprintf(stderr, "mu_ecu %s | log in %zu out %zu malformed %zu\n",
+               format_status(elapsed_us, diagnostics).c_str(), port.counters().frames_delivered,
+               port.counters().frames_transmitted, port.reader().malformed_lines());
+}
+
+void print_summary(const ReplaySummary& summary, double wall_seconds) {
+  const double log_seconds = static_cast<double>(summary.end_us - summary.start_us) / 1.0e6;
+  std::fprintf(stderr,
+               "mu_ecu: replay done: %.3f s of log in %.3f s (%.0fx real time), %zu frames in, %zu out, "
+               "%zu malformed lines skipped, %zu backwards timestamps, %zu error frames, final status %s\n",
+               log_seconds, wall_seconds, wall_seconds > 0.0 ? log_seconds / wall_seconds : 0.0,
+               summary.port.frames_delivered, summary.port.frames_transmitted, summary.malformed_lines,
+               summary.backwards_timestamps, summary.port.error_frames,
+               est::to_string(summary.diagnostics.status));
+}
+
+}  // namespace
+
+ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::DiagnosticSink* diagnostics,
+                         const est::Calibration<float>& calibration, const hal::ReplayOptions& options,
+                         const ReplayStatus& status) {
+  hal::ReplayPort port(input, output, diagnostics, options);
+  const hal::VirtualCycleCounter cycles(port.clock());
+  fw::Ecu ecu(port, port.clock(), cycles, calibration);
+  ReplaySummary summary;
+  summary.has_records = port.has_records();
+  summary.start_us = port.start_us();
+  std::int64_t next_status_us = port.start_us() + kStatusPeriodUs;
+  for (; port.has_records() && !port.finished() && !port.output_failed(); port.advance(kTickUs)) {
+    ecu.tick();
+    ++summary.ticks;
+    if (status && port.clock().now_us() >= next_status_us) {
+      status(port.clock().now_us() - port.start_us(), ecu.diagnostics(), port);
+      next_status_us += kStatusPeriodUs;
+    }
+  }
+  summary.output_failed = port.output_failed();
+  summary.end_us = port.clock().now_us();
+  summary.port = port.counters();
+  summary.malformed_lines = port.reader().malformed_lines();
+  summary.backwards_timestamps = port.reader().backwards_timestamps();
+  summary.diagnostics = ecu.diagnostics();
+  return summary;
+}
+
+int run_replay_session(const Options& options, const est::Calibration<float>& calibration) {
+  File input(options.replay_path, "rb");
+  if (input.get() == nullptr) {
+    return fail("cannot read replay log", options.replay_path, errno);
+  }
+  File output(options.out_path, "wb");
+  if (output.get() == nullptr) {
+    return fail("cannot write output log", options.out_path, errno);
+  }
+  RecordingSource source(input.get());
+  RecordingSink sink(output.get());
+  MalformedLineReporter reporter(options.replay_path);
+  hal::ReplayOptions replay_options;
+  replay_options.tx_interface = options.tx_interface.c_str();
+  const ReplayStatus status = options.quiet ? ReplayStatus{} : ReplayStatus{print_status};
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  const ReplaySummary summary = replay_log(source, sink, &reporter, calibration, replay_options, status);
+  const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall_start;
+
+  if (source.error() != 0) {
+    return fail("error reading replay log", options.replay_path, source.error());
+  }
+  if (!summary.has_records) {
+    std::fprintf(stderr, "mu_ecu: replay log '%s' holds no CAN frames (%zu malformed lines)\n",
+                 options.replay_path.c_str(), summary.malformed_lines);
+    return 1;
+  }
+  if (summary.output_failed) {
+    return fail("cannot write output log", options.out_path, sink.error());
+  }
+  errno = 0;
+  if (!output.close()) {
+    return fail("cannot write output log", options.out_path, errno != 0 ? errno : EIO);
+  }
+  print_summary(summary, wall.count());
+  return 0;
+}
+
+}  // namespace mu::host

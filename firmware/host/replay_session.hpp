@@ -1,0 +1,42 @@
+#pragma once
+// Offline runs of the ECU on a candump log (virtual time, as fast as the CPU allows).
+
+#include <cstdint>
+#include <functional>
+
+#include "app/diagnostics.hpp"
+#include "command_line.hpp"
+#include "estimator/calibration.hpp"
+#include "hal/byte_stream.hpp"
+#include "hal/candump_log.hpp"
+#include "hal/replay_port.hpp"
+#include "tick_schedule.hpp"
+
+namespace mu::host {
+
+struct ReplaySummary {
+  bool has_records = false;
+  bool output_failed = false;
+  std::uint64_t ticks = 0;
+  std::int64_t start_us = 0;
+  std::int64_t end_us = 0;  // virtual time after the last tick
+  hal::ReplayPort::Counters port{};
+  std::size_t malformed_lines = 0;
+  std::size_t backwards_timestamps = 0;
+  fw::EcuDiagnostics diagnostics{};
+};
+
+// Called once per second of log time, with the time since the start of the replay.
+using ReplayStatus =
+    std::function<void(std::int64_t elapsed_us, const fw::EcuDiagnostics&, const hal::ReplayPort&)>;
+
+// The whole replay over streams: one Ecu::tick per millisecond of log time until the port is finished
+// (or the output fails). The execution-time counter is virtual, so the output depends on the log only.
+ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::DiagnosticSink* diagnostics,
+                         const est::Calibration<float>& calibration, const hal::ReplayOptions& options,
+                         const ReplayStatus& status);
+
+// `mu_ecu --replay`: files, messages on stderr, exit status (0, or 1 for an unusable file).
+int run_replay_session(const Options& options, const est::Calibration<float>& calibration);
+
+}  // namespace mu::host

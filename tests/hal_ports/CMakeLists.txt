@@ -1,0 +1,105 @@
+# HAL port tests (replay, loopback, SocketCAN) and the host ECU's command line. Test names start with
+# "hal.", so `ctest -R '^hal\.'` selects this area.
+
+mu_add_gtest(hal_replay_test
+  SOURCES test_replay_port.cpp
+  LIBS mu_hal_replay)
+
+mu_add_gtest(hal_loopback_test
+  SOURCES test_loopback_port.cpp test_can_error_frame.cpp
+  LIBS mu_hal_loopback mu_hal_replay)
+
+if(TARGET mu_hal_socketcan)
+  mu_add_gtest(hal_socketcan_test
+    SOURCES test_socketcan.cpp
+    LIBS mu_hal_socketcan)
+
+  # Needs AF_CAN and a vcan interface: reports SKIPPED (exit 77) with the reason where they are missing.
+  add_executable(hal_socketcan_live_test test_socketcan_live.cpp)
+  target_link_libraries(hal_socketcan_live_test PRIVATE mu_hal_socketcan GTest::gtest mu_warnings)
+  add_test(NAME hal.socketcan_live_vcan COMMAND hal_socketcan_live_test)
+  set_tests_properties(hal.socketcan_live_vcan PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+endif()
+
+# mu_ecu: its shell in-process, the offline pipeline on a simulator log, and the executable's exit paths.
+if(TARGET mu_ecu)
+  mu_add_gtest(hal_mu_ecu_host_test
+    SOURCES test_mu_ecu_host.cpp
+    LIBS mu_ecu_host)
+
+  # A short scenario with the simulator's bus faults (bad CRCs, stale counters, SNA values).
+  set(scenario_dir ${CMAKE_CURRENT_BINARY_DIR}/scenario)
+  set(scenario_log ${scenario_dir}/iso7975_braking_in_turn_consistent.log)
+  add_test(NAME hal.mu_ecu_scenario_log
+    COMMAND mu_sim ${PROJECT_SOURCE_DIR}/host_sim/scenario/library/iso7975_braking_in_turn.json
+            --road-mode consistent --out-dir ${scenario_dir})
+  set_tests_properties(hal.mu_ecu_scenario_log PROPERTIES FIXTURES_SETUP hal_scenario_log TIMEOUT 120)
+
+  add_executable(hal_mu_ecu_replay_test test_mu_ecu_replay.cpp)
+  target_link_libraries(hal_mu_ecu_replay_test PRIVATE mu_ecu_host GTest::gtest GTest::gtest_main mu_warnings)
+  add_test(NAME hal.mu_ecu_replay_pipeline COMMAND hal_mu_ecu_replay_test)
+  set_tests_properties(hal.mu_ecu_replay_pipeline PROPERTIES
+    ENVIRONMENT MU_SCENARIO_LOG=${scenario_log} FIXTURES_REQUIRED hal_scenario_log TIMEOUT 300)
+
+  add_test(NAME hal.mu_ecu_replay_identical_output
+    COMMAND ${CMAKE_COMMAND} -DMU_ECU=$<TARGET_FILE:mu_ecu> -DLOG=${scenario_log}
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/replay_twice -P ${CMAKE_CURRENT_SOURCE_DIR}/replay_twice.cmake)
+  set_tests_properties(hal.mu_ecu_replay_identical_output PROPERTIES FIXTURES_REQUIRED hal_scenario_log TIMEOUT 300)
+
+  # hal_mu_ecu_cli(<name> EXIT <n> ARGS <args...> [STDERR <regex>] [REJECT <regex>] [STDOUT <regex>])
+  set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+  file(MAKE_DIRECTORY ${out})
+  function(hal_mu_ecu_cli name)
+    cmake_parse_arguments(ARG "" "EXIT;STDERR;REJECT;STDOUT" "ARGS" ${ARGN})
+    string(REPLACE ";" "|" joined "${ARG_ARGS}")
+    set(checks -DEXPECT_EXIT=${ARG_EXIT})
+    foreach(check STDERR REJECT STDOUT)
+      if(DEFINED ARG_${check})
+        set(variable EXPECT_${check})
+        if(check STREQUAL "REJECT")
+          set(variable REJECT_STDERR)
+        endif()
+        list(APPEND checks "-D${variable}=${ARG_${check}}")
+      endif()
+    endforeach()
+    add_test(NAME hal.mu_ecu_${name}
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:mu_ecu> "-DARGS=${joined}" ${checks}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.cmake)
+    set_tests_properties(hal.mu_ecu_${name} PROPERTIES TIMEOUT 120)
+  endfunction()
+
+  hal_mu_ecu_cli(help EXIT 0 ARGS --help STDOUT "^usage: mu_ecu --can IFACE")
+  hal_mu_ecu_cli(no_arguments EXIT 2 ARGS "" STDERR "mu_ecu: give either --can IFACE or --replay IN.log\nusage:")
+  hal_mu_ecu_cli(unknown_option EXIT 2 ARGS --replay ${data}/malformed.log --out ${out}/x.log --fast
+    STDERR "mu_ecu: unknown option --fast\n")
+  hal_mu_ecu_cli(replay_without_out EXIT 2 ARGS --replay ${data}/malformed.log STDERR "--replay needs --out OUT.log")
+  hal_mu_ecu_cli(bad_duration EXIT 2 ARGS --can vcan0 --duration soon STDERR "--duration: \"soon\" is not a positive")
+  hal_mu_ecu_cli(missing_log EXIT 1 ARGS --replay ${data}/no_such.log --out ${out}/missing.log
+    STDERR "mu_ecu: cannot read replay log '[^']*no_such.log': No such file or directory\n")
+  hal_mu_ecu_cli(log_is_a_directory EXIT 1 ARGS --replay ${data} --out ${out}/dir.log
+    STDERR "mu_ecu: error reading replay log '[^']*data': Is a directory\n")
+  hal_mu_ecu_cli(log_without_frames EXIT 1 ARGS --replay ${data}/no_frames.log --out ${out}/none.log
+    STDERR "holds no CAN frames")
+  hal_mu_ecu_cli(unwritable_output EXIT 1 ARGS --replay ${data}/malformed.log --out /nonexistent_dir/out.log
+    STDERR "mu_ecu: cannot write output log '/nonexistent_dir/out.log': No such file or directory\n")
+  hal_mu_ecu_cli(output_device_full EXIT 1 ARGS --quiet --replay ${data}/malformed.log --out /dev/full
+    STDERR "mu_ecu: cannot write output log '/dev/full': No space left on device\n")
+  hal_mu_ecu_cli(missing_calibration EXIT 1 ARGS --calib ${data}/no_such.json --replay ${data}/malformed.log --out ${out}/c.log
+    STDERR "mu_ecu: calibration refused: [^\n]*no_such.json")
+  hal_mu_ecu_cli(calibration_syntax_error EXIT 1 ARGS --calib ${data}/broken_syntax.json --replay ${data}/malformed.log
+    --out ${out}/c.log STDERR "mu_ecu: calibration refused: [^\n]*broken_syntax.json")
+  hal_mu_ecu_cli(calibration_out_of_range EXIT 1 ARGS --calib ${data}/negative_mass.json --replay ${data}/malformed.log
+    --out ${out}/c.log STDERR "mu_ecu: calibration refused: [^\n]*vehicle.mass")
+  hal_mu_ecu_cli(calibration_file EXIT 0 ARGS --calib ${PROJECT_SOURCE_DIR}/firmware/calibration/c_class_default.json
+    --replay ${data}/malformed.log --out ${out}/calibrated.log STDERR "replay done")
+  hal_mu_ecu_cli(malformed_lines_reported EXIT 0 ARGS --replay ${data}/malformed.log --out ${out}/malformed.log
+    STDERR "malformed.log:2: malformed line skipped \\([^)]+\\)\n[^\n]*malformed.log:4: malformed line skipped[^\n]*\n[^\n]*malformed.log:5: malformed line skipped[^\n]*\n.*3 malformed lines skipped")
+  hal_mu_ecu_cli(status_per_log_second EXIT 0 ARGS --replay ${data}/malformed.log --out ${out}/status.log
+    STDERR "mu_ecu t 1.000 s \\| [A-Za-z]+ mu " REJECT "t 2.000 s")
+  hal_mu_ecu_cli(quiet EXIT 0 ARGS --quiet --replay ${data}/malformed.log --out ${out}/quiet.log
+    STDERR "replay done" REJECT "mu_ecu t ")
+  # No AF_CAN in this kernel, or no such interface in one that has it: both refuse with the reason.
+  hal_mu_ecu_cli(missing_interface EXIT 1 ARGS --can mu_nosuch0 --duration 1
+    STDERR "mu_ecu: cannot open CAN interface 'mu_nosuch0': (this kernel has no SocketCAN support|no such network interface)")
+endif()

@@ -1,0 +1,142 @@
+// The offline pipeline (candump log -> ReplayPort -> Ecu -> output log) on a simulator scenario log
+// (MU_SCENARIO_LOG): deterministic, every input delivered, outputs stamped on the millisecond grid of
+// virtual time at the cycles of can_matrix.md, a status once per second of log time.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hal/byte_stream.hpp"
+#include "hal/candump_log.hpp"
+#include "hal_test_support.hpp"
+#include "replay_session.hpp"
+
+namespace mu::host {
+namespace {
+
+std::string scenario_log() {
+  const char* path = std::getenv("MU_SCENARIO_LOG");
+  if (path == nullptr) {
+    return "";
+  }
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+std::vector<canlog::LogRecord> read_records(const std::string& text) {
+  hal::MemoryByteSource source(text.data(), text.size());
+  canlog::LogReader reader(source, canlog::Strictness::kStopAtMalformed);
+  std::vector<canlog::LogRecord> records;
+  canlog::LogRecord record{};
+  while (reader.next(record) == canlog::LogReader::Status::kRecord) {
+    records.push_back(record);
+  }
+  EXPECT_EQ(reader.malformed_lines(), 0U);
+  return records;
+}
+
+class ReplayPipeline : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    log_ = new std::string(scenario_log());
+    output_ = new std::string();
+    status_times_ = new std::vector<std::int64_t>();
+    if (log_->empty()) {
+      return;
+    }
+    hal::MemoryByteSource source(log_->data(), log_->size());
+    hal::test::StringSink sink;
+    summary_ = replay_log(source, sink, nullptr, est::Calibration<float>{}, hal::ReplayOptions{},
+                          [](std::int64_t elapsed_us, const fw::EcuDiagnostics&, const hal::ReplayPort&) {
+                            status_times_->push_back(elapsed_us);
+                          });
+    *output_ = sink.text;
+  }
+  static void TearDownTestSuite() {
+    delete log_;
+    delete output_;
+    delete status_times_;
+  }
+  void SetUp() override {
+    ASSERT_FALSE(log_->empty()) << "MU_SCENARIO_LOG must name a readable, non-empty log";
+  }
+
+  static std::string* log_;
+  static std::string* output_;
+  static std::vector<std::int64_t>* status_times_;
+  static ReplaySummary summary_;
+};
+
+std::string* ReplayPipeline::log_ = nullptr;
+std::string* ReplayPipeline::output_ = nullptr;
+std::vector<std::int64_t>* ReplayPipeline::status_times_ = nullptr;
+ReplaySummary ReplayPipeline::summary_{};
+
+TEST_F(ReplayPipeline, SecondReplayIsByteIdentical) {
+  hal::MemoryByteSource source(log_->data(), log_->size());
+  hal::test::StringSink sink;
+  replay_log(source, sink, nullptr, est::Calibration<float>{}, hal::ReplayOptions{}, {});
+  EXPECT_EQ(sink.text, *output_);
+}
+
+TEST_F(ReplayPipeline, EveryInputFrameIsDeliveredAndTheRunEndsOneSecondAfterTheLast) {
+  const std::vector<canlog::LogRecord> inputs = read_records(*log_);
+  ASSERT_FALSE(inputs.empty());
+  std::size_t data_frames = 0;
+  std::int64_t latest = inputs.front().time_us;
+  for (const canlog::LogRecord& record : inputs) {
+    data_frames += record.frame.is_error() ? 0U : 1U;
+    latest = std::max(latest, record.time_us);
+  }
+  EXPECT_EQ(summary_.port.frames_delivered, data_frames);
+  EXPECT_EQ(summary_.start_us, inputs.front().time_us - inputs.front().time_us % 1000);
+  // The first tick after latest + 1 s ends the run; ticks are whole milliseconds from the start.
+  const std::int64_t end = latest + 1000000;
+  EXPECT_GT(summary_.end_us, end);
+  EXPECT_LE(summary_.end_us, end + 1000);
+  EXPECT_EQ(summary_.ticks, static_cast<std::uint64_t>((summary_.end_us - summary_.start_us) / 1000));
+}
+
+TEST_F(ReplayPipeline, OutputsAreStampedOnTheVirtualMillisecondGridAtTheirCycles) {
+  const std::vector<canlog::LogRecord> outputs = read_records(*output_);
+  ASSERT_FALSE(outputs.empty());
+  std::map<std::uint32_t, std::vector<std::int64_t>> times;
+  for (const canlog::LogRecord& record : outputs) {
+    EXPECT_EQ((record.time_us - summary_.start_us) % 1000, 0) << record.time_us;
+    EXPECT_STREQ(record.interface.data(), "can0");
+    times[record.frame.id].push_back(record.time_us);
+  }
+  // Cycle times of can_matrix.md, "Outputs".
+  const std::map<std::uint32_t, std::int64_t> cycle_us = {
+      {0x300, 10000}, {0x301, 20000}, {0x302, 20000}, {0x303, 20000}, {0x310, 100000}};
+  ASSERT_EQ(times.size(), cycle_us.size());
+  const std::int64_t span = summary_.end_us - summary_.start_us;
+  for (const auto& [id, cycle] : cycle_us) {
+    const std::vector<std::int64_t>& t = times[id];
+    ASSERT_GE(t.size(), 2U) << id;
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      ASSERT_EQ(t[i] - t[i - 1], cycle) << std::hex << id << std::dec << " at " << i;
+    }
+    // One frame per cycle over the whole run, none missing at either end.
+    EXPECT_LE(static_cast<std::int64_t>(t.size()), span / cycle + 1) << id;
+    EXPECT_GE(static_cast<std::int64_t>(t.size()), span / cycle - 1) << id;
+  }
+}
+
+TEST_F(ReplayPipeline, StatusIsReportedOncePerSecondOfLogTime) {
+  const std::int64_t span = summary_.end_us - summary_.start_us;
+  ASSERT_EQ(static_cast<std::int64_t>(status_times_->size()), (span - 1000) / 1000000);
+  for (std::size_t i = 0; i < status_times_->size(); ++i) {
+    EXPECT_EQ((*status_times_)[i], static_cast<std::int64_t>(i + 1) * 1000000);
+  }
+}
+
+}  // namespace
+}  // namespace mu::host
