@@ -16,7 +16,6 @@
 namespace {
 
 using mu::baseline::BaselineFrictionFilter;
-using mu::baseline::BaselineMeasurement;
 using mu::baseline::PeakScaledTyre;
 namespace est = mu::est;
 namespace sim = mu::sim;
@@ -79,23 +78,23 @@ class StraightBraking {
     est::PerWheel<double> fy{};
     const PeakScaledTyre<double> tyre;
     for (std::size_t w = 0; w < est::kNumWheels; ++w) {
-      measurement.common.slip_ratio[w] = kappa;
-      measurement.common.slip_angle[w] = 0.0;
+      measurement.slip_ratio[w] = kappa;
+      measurement.slip_angle[w] = 0.0;
       measurement.slips_usable[w] = true;
-      measurement.common.normal_force[w] = loads.normal_force[w];
-      measurement.common.normalised_force[w] = tyre.normalised_forces(kappa, 0.0, loads.normal_force[w]);
+      measurement.normal_force[w] = loads.normal_force[w];
+      measurement.normalised_force[w] = tyre.normalised_forces(kappa, 0.0, loads.normal_force[w]);
       const sim::TyreForce f = road.forces(kappa, 0.0, loads.normal_force[w], 1.0);
       fx[w] = f.fx;
       fy[w] = f.fy;
-      measurement.common.wheel_long_force[w] = {f.fx, true};
+      measurement.wheel_long_force[w] = {f.fx, true};
     }
     const est::BodyAcceleration<double> body = est::body_acceleration(calibration.vehicle, fx, fy, 0.0);
-    measurement.common.measured = body;
-    measurement.common.yaw_accel_valid = true;
+    measurement.measured = body;
+    measurement.yaw_accel_valid = true;
   }
 
   est::Calibration<double> calibration{};
-  BaselineMeasurement<double> measurement{};
+  est::FrictionMeasurement<double> measurement{};
 };
 
 template <typename Filter, typename Measurement>
@@ -140,7 +139,7 @@ TEST(BaselineFilter, IsBiasedAtWeakExcitationWhereTheStiffnessScalesWithMu) {
   BaselineFrictionFilter<double> baseline(data.calibration);
   est::FrictionFilter<double> product(data.calibration);
   run(baseline, data.measurement, 5.0);
-  run(product, data.measurement.common, 1.0);
+  run(product, data.measurement, 1.0);
   for (std::size_t w = 0; w < est::kNumWheels; ++w) {
     EXPECT_LT(baseline.state()(est::mu_x_index(w)), 0.8 - 0.5) << w;
     EXPECT_NEAR(product.state()(est::mu_x_index(w)), 0.8, 0.01) << w;

@@ -40,6 +40,7 @@ struct FrictionMeasurement {
   PerWheel<Measured<Scalar>> wheel_long_force{};    // from wheel dynamics, optional [N]
   PerWheel<Scalar> slip_ratio{};                    // kappa, for the excitation test [-]
   PerWheel<Scalar> slip_angle{};                    // alpha, for the excitation test [rad]
+  PerWheel<bool> slips_usable{};                    // slip ratio and slip angle both valid
 };
 
 template <typename Scalar>

@@ -70,7 +70,9 @@ struct EstimatorOutput {
   PerWheel<Scalar> normal_force{};
 };
 
-template <typename Scalar>
+// Filter is the friction filter; the evaluator's baseline substitutes one with a different tyre force
+// model (host_sim/baseline) and keeps everything else of this step.
+template <typename Scalar, typename Filter = FrictionFilter<Scalar>>
 class MuEstimator {
  public:
   // Precondition: validate(calibration) == CalibrationError::kNone (the firmware checks it).
@@ -140,7 +142,7 @@ class MuEstimator {
   }
 
   const EstimatorOutput<Scalar>& output() const { return output_; }
-  const FrictionFilter<Scalar>& friction_filter() const { return friction_; }
+  const Filter& friction_filter() const { return friction_; }
 
  private:
   // A first-order low-pass derivative, valid from the second valid sample on.
@@ -238,6 +240,7 @@ class MuEstimator {
     const Scalar reference_peak = adjacent_.selected().peak.mu;
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
       const bool usable = slips.slip_ratio_valid[wheel] && slips.slip_angle_valid[wheel];
+      m.slips_usable[wheel] = usable;
       m.normalised_force[wheel] =
           usable ? normalised_forces(tyre_, slips.slip_ratio[wheel], slips.slip_angle[wheel],
                                      loads.normal_force[wheel], calibration_.normaliser, reference_peak)
@@ -358,7 +361,7 @@ class MuEstimator {
   InputGuard<Scalar> guard_;
   MotionEstimator<Scalar> motion_;
   WheelKinematics<Scalar> kinematics_;
-  FrictionFilter<Scalar> friction_;
+  Filter friction_;
   AdjacentRoadSelector<Scalar> adjacent_;
   FilteredDerivative yaw_accel_{};
   PerWheel<FilteredDerivative> wheel_accel_{};

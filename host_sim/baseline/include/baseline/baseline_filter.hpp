@@ -23,12 +23,6 @@ namespace mu::baseline {
 // FrictionMeasurement plus which wheels' slips the tyre model may use: the product folds that into Fbar
 // (zero for a wheel without valid slips), the baseline's force model needs it said.
 template <typename Scalar>
-struct BaselineMeasurement {
-  est::FrictionMeasurement<Scalar> common{};  // normalised_force: the excitation gate only
-  est::PerWheel<bool> slips_usable{};
-};
-
-template <typename Scalar>
 class BaselineFrictionFilter {
  public:
   using Filter = est::Ukf<Scalar, est::kFrictionStates, est::kFrictionMeasurements>;
@@ -55,11 +49,11 @@ class BaselineFrictionFilter {
     informed_time_ = Scalar(0);
   }
 
-  est::FrictionStepResult<Scalar> step(const BaselineMeasurement<Scalar>& m, Scalar dt) {
+  est::FrictionStepResult<Scalar> step(const est::FrictionMeasurement<Scalar>& m, Scalar dt) {
     est::FrictionStepResult<Scalar> result;
     filter_.predict_random_walk(process_noise(dt));
     result.status.merge(filter_.status());
-    mark_excitation(m.common, result);
+    mark_excitation(m, result);
     if (any_excited(result)) {
       update(m, result);
       informed_time_ += dt;
@@ -86,7 +80,7 @@ class BaselineFrictionFilter {
   // h(x): the 3-DOF balance with the peak-scaled tyre forces, plus each wheel's F_x.
   static MeasurementVector predict(const est::VehicleParams<Scalar>& vehicle,
                                    const PeakScaledTyre<Scalar>& tyre, const est::FrictionState<Scalar>& x,
-                                   const BaselineMeasurement<Scalar>& m) {
+                                   const est::FrictionMeasurement<Scalar>& m) {
     est::PerWheel<Scalar> force_x{};
     est::PerWheel<Scalar> force_y{};
     for (std::size_t wheel = 0; wheel < est::kNumWheels; ++wheel) {
@@ -94,13 +88,13 @@ class BaselineFrictionFilter {
         continue;
       }
       const est::TyreForces<Scalar> f =
-          tyre.forces(x(est::mu_x_index(wheel)), x(est::mu_y_index(wheel)), m.common.slip_ratio[wheel],
-                      m.common.slip_angle[wheel], m.common.normal_force[wheel]);
+          tyre.forces(x(est::mu_x_index(wheel)), x(est::mu_y_index(wheel)), m.slip_ratio[wheel],
+                      m.slip_angle[wheel], m.normal_force[wheel]);
       force_x[wheel] = f.fx;
       force_y[wheel] = f.fy;
     }
     const est::BodyAcceleration<Scalar> body =
-        est::body_acceleration(vehicle, force_x, force_y, m.common.front_steer_angle);
+        est::body_acceleration(vehicle, force_x, force_y, m.front_steer_angle);
     MeasurementVector z;
     z(est::kRowLongAccel) = body.longitudinal;
     z(est::kRowLatAccel) = body.lateral;
@@ -153,8 +147,7 @@ class BaselineFrictionFilter {
     return false;
   }
 
-  void update(const BaselineMeasurement<Scalar>& bm, est::FrictionStepResult<Scalar>& result) {
-    const est::FrictionMeasurement<Scalar>& m = bm.common;
+  void update(const est::FrictionMeasurement<Scalar>& m, est::FrictionStepResult<Scalar>& result) {
     MeasurementVector z = MeasurementVector::Zero();
     Mask active = Mask::Zero();
     z(est::kRowLongAccel) = m.measured.longitudinal;
@@ -170,8 +163,8 @@ class BaselineFrictionFilter {
     }
     const est::VehicleParams<Scalar>& vehicle = vehicle_;
     const PeakScaledTyre<Scalar>& tyre = tyre_;
-    const auto h = [&vehicle, &tyre, &bm](const est::FrictionState<Scalar>& x) {
-      return predict(vehicle, tyre, x, bm);
+    const auto h = [&vehicle, &tyre, &m](const est::FrictionState<Scalar>& x) {
+      return predict(vehicle, tyre, x, m);
     };
     const est::UkfUpdateResult<Scalar> outcome =
         filter_.update(z, h, measurement_noise(), est::Gate::kApply, active);
