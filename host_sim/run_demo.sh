@@ -3,14 +3,20 @@
 # replay each CAN log through the host ECU (mu_ecu --replay, the same firmware application as on the
 # target), replay it through the non-normalised baseline for comparison, score both against the truth
 # and draw the plots. Installs missing Debian packages first.
-#   MU_DEMO_OUT=DIR   where logs, tables and plots go (default build/demo)
-#   MU_ROAD_MODE=M    consistent (default), lmu_scaled or kiencke
+#   MU_DEMO_OUT=DIR        where logs, tables and plots go (default build/demo)
+#   MU_ROAD_MODES="M ..."  consistent (default), lmu_scaled, kiencke
+#   MU_SCENARIOS=all       every scenario of host_sim/scenario/library (default: the paper's four)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${MU_JOBS:-$(nproc)}
 out=${MU_DEMO_OUT:-build/demo}
-mode=${MU_ROAD_MODE:-consistent}
-scenarios=(paper_straight_braking paper_circle_braking paper_straight_35kph paper_half_circle_33m)
+read -r -a modes <<<"${MU_ROAD_MODES:-consistent}"
+if [[ "${MU_SCENARIOS:-paper}" == all ]]; then
+  scenarios=()
+  for file in host_sim/scenario/library/*.json; do scenarios+=("$(basename "$file" .json)"); done
+else
+  scenarios=(paper_straight_braking paper_circle_braking paper_straight_35kph paper_half_circle_33m)
+fi
 
 bash toolchain/install-deps.sh host
 echo "=== building the host tools (preset host) ==="
@@ -20,6 +26,7 @@ bin=build/host
 mkdir -p "$out/logs"
 
 eval_args=()
+for mode in "${modes[@]}"; do
 for scenario in "${scenarios[@]}"; do
   stem="${scenario}_${mode}"
   echo "=== $scenario ($mode): simulate, replay through mu_ecu and the baseline ==="
@@ -28,6 +35,7 @@ for scenario in "${scenarios[@]}"; do
   "$bin/host_sim/baseline/mu_baseline" "$out/logs/$stem.log" --out "$out/logs/${stem}_baseline.log" --estimator baseline
   eval_args+=(--truth "$out/logs/${stem}_truth.csv" --log "$out/logs/${stem}_ecu.log" --estimator ecu
               --truth "$out/logs/${stem}_truth.csv" --log "$out/logs/${stem}_baseline.log" --estimator baseline)
+done
 done
 
 echo "=== results (mu_eval) ==="

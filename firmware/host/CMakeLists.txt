@@ -11,9 +11,12 @@ target_link_libraries(mu_ecu PRIVATE mu_ecu_host mu_calibration_json mu_warnings
 install(TARGETS mu_ecu RUNTIME DESTINATION bin)
 
 # The same program linked statically, for the QEMU vcan HIL (tests/hil), whose initramfs has no C++ runtime.
-add_executable(mu_ecu_static main.cpp)
-target_link_libraries(mu_ecu_static PRIVATE mu_ecu_host mu_calibration_json mu_warnings)
-target_link_options(mu_ecu_static PRIVATE -static)
+# The sanitizer runtimes cannot be linked statically, so sanitizer builds leave it (and the HIL) out.
+if(NOT MU_SANITIZE)
+  add_executable(mu_ecu_static main.cpp)
+  target_link_libraries(mu_ecu_static PRIVATE mu_ecu_host mu_calibration_json mu_warnings)
+  target_link_options(mu_ecu_static PRIVATE -static)
+endif()
 
 # Replay throughput on the 10-minute cruise: `cmake --build <dir> --target mu_replay_benchmark_cruise`.
 find_package(benchmark QUIET)
