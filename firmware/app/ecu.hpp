@@ -4,7 +4,7 @@
 // (can_matrix.md). All state is inside the object (no heap), so the target keeps it as one static object.
 //
 //   port -> RxInputs (E2E, deadlines, SNA/qualifier/range) -> condition() -> MuEstimator<float>::step
-//        -> published_from() (DEGRADED_MODES.md) -> Publisher (codec, E2E) -> port
+//        -> published_from() (the README "Degraded modes" table) -> Publisher (codec, E2E) -> port
 
 #include <cstdint>
 

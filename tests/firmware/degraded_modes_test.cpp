@@ -1,5 +1,5 @@
-// The ECU-level rows of DEGRADED_MODES.md on the decision function: which status and which fields the
-// frames may carry for each estimator status and ECU condition.
+// The ECU-level rows of the README "Degraded modes" table on the decision function: which status and
+// which fields the frames may carry for each estimator status and ECU condition.
 
 #include "app/degraded_modes.hpp"
 

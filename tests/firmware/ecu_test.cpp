@@ -1,5 +1,5 @@
 // The whole ECU on a simulated clock, fed with frames encoded through the codec: output cycle timing and
-// E2E, every degraded-mode row of DEGRADED_MODES.md as seen on the bus, scheduler faults in
+// E2E, every degraded-mode row of the README "Degraded modes" table as seen on the bus, scheduler faults in
 // MUE_Diagnostics, and a straight drive followed by braking.
 
 #include "app/ecu.hpp"

@@ -1,0 +1,104 @@
+#!/usr/bin/env python3
+"""The whole host pipeline on every scenario of the library (road mode "consistent"): mu_sim makes the
+vehicle's CAN log, mu_ecu --replay runs the firmware on it, mu_eval scores the output against the truth.
+
+Checks per scenario: every output frame at its cycle for the whole log, no E2E error and no malformed line
+in the ECU's output, and the accuracy figures against fixed bounds. The bounds are the results measured on
+2026-12-14 (README "Results on the simulated scenarios") with a margin: RMSE + 0.05, availability - 0.10,
+false-Valid share + 0.10. They are a regression guard for the pipeline as it is, not the product's
+targets; change them only together with a reviewed change of the measured results.
+"""
+import argparse
+import csv
+import math
+import pathlib
+import subprocess
+import sys
+
+# scenario: (measured availability, measured RMSE while Valid, measured false-Valid share); None = never Valid
+MEASURED = {
+    "highway_cruise_10min": None,
+    "iso14512_split_mu_braking": (0.655, 0.087, 0.199),
+    "iso21994_abs_braking": (0.627, 0.028, 0.000),
+    "iso3888_2_double_lane_change": (0.185, 0.101, 0.189),
+    "iso4138_steady_circle": (0.182, 0.158, 0.745),
+    "iso7401_step_steer": None,
+    "iso7975_braking_in_turn": (0.415, 0.414, 0.921),
+    "low_speed_manoeuvring": None,
+    "mu_step_dry_wet_snow_ice": (0.755, 0.244, 0.342),
+    "paper_circle_braking": (0.695, 0.541, 0.800),
+    "paper_half_circle_33m": None,
+    "paper_straight_35kph": (0.780, 0.020, 0.000),
+    "paper_straight_braking": (0.557, 0.227, 0.553),
+}
+CYCLES_MS = {"0x300": 10, "0x301": 20, "0x302": 20, "0x303": 20, "0x310": 100}
+
+
+def run(command):
+    result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if result.returncode != 0:
+        sys.exit(f"FAIL: {' '.join(map(str, command))} exited {result.returncode}:\n{result.stdout}")
+
+
+def check_row(row, failures):
+    name = row["scenario"]
+    duration = float(row["duration_s"])
+    for frame, cycle_ms in CYCLES_MS.items():
+        expected = int(duration * 1000 / cycle_ms)
+        got = int(row[f"frames_{frame}"])
+        if got < expected:
+            failures.append(f"{name}: {got} frames {frame}, expected at least {expected}")
+    for column in ("e2e_errors", "malformed_lines"):
+        if int(row[column]) != 0:
+            failures.append(f"{name}: {column} = {row[column]}")
+    availability = float(row["availability"])
+    measured = MEASURED[name]
+    if measured is None:
+        if availability > 0.0:
+            failures.append(f"{name}: Valid {availability:.3f} of the time, measured never")
+        return
+    availability_ref, rmse_ref, false_valid_ref = measured
+    rmse = float(row["rmse"])
+    false_valid = float(row["false_valid"])
+    if availability < availability_ref - 0.10:
+        failures.append(f"{name}: availability {availability:.3f} < {availability_ref - 0.10:.3f}")
+    if not (rmse <= rmse_ref + 0.05):
+        failures.append(f"{name}: RMSE {rmse:.3f} > {rmse_ref + 0.05:.3f}")
+    if not (false_valid <= false_valid_ref + 0.10):
+        failures.append(f"{name}: false-Valid {false_valid:.3f} > {false_valid_ref + 0.10:.3f}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    for tool in ("mu-sim", "mu-ecu", "mu-eval"):
+        parser.add_argument(f"--{tool}", required=True, type=pathlib.Path)
+    parser.add_argument("--scenarios", required=True, type=pathlib.Path)
+    parser.add_argument("--work", required=True, type=pathlib.Path)
+    args = parser.parse_args()
+    args.work.mkdir(parents=True, exist_ok=True)
+    files = sorted(args.scenarios.glob("*.json"))
+    if sorted(f.stem for f in files) != sorted(MEASURED):
+        sys.exit(f"FAIL: scenario library {sorted(f.stem for f in files)} differs from MEASURED")
+    eval_args = []
+    for index, scenario in enumerate(files, 1):
+        stem = f"{scenario.stem}_consistent"
+        print(f"[{index}/{len(files)}] {scenario.stem}", flush=True)
+        run([args.mu_sim, scenario, "--road-mode", "consistent", "--out-dir", args.work])
+        ecu_log = args.work / f"{stem}_ecu.log"
+        run([args.mu_ecu, "--replay", args.work / f"{stem}.log", "--out", ecu_log, "--quiet"])
+        eval_args += ["--truth", args.work / f"{stem}_truth.csv", "--log", ecu_log, "--estimator", "ecu"]
+    run([args.mu_eval, "--out-dir", args.work / "eval", "--no-plots"] + eval_args)
+    failures = []
+    rows = list(csv.DictReader(open(args.work / "eval" / "results.csv", newline="")))
+    if sorted(r["scenario"] for r in rows) != sorted(MEASURED):
+        failures.append("results.csv does not have one row per scenario")
+    for row in rows:
+        check_row(row, failures)
+    for failure in failures:
+        print("FAIL:", failure)
+    print(f"pipeline: {len(rows)} scenarios, {len(failures)} failures")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
