@@ -1,7 +1,7 @@
 #pragma once
-// The ECU-level rules that turn the estimator's output into what the frames may claim (the README "Degraded modes" table).
-// The estimator decides Degraded / Fault / NotExcited / Converging / Valid from the inputs it is given;
-// this layer adds what only the ECU knows (a rejected calibration, the start-up window before every
+// The ECU-level rules that turn the estimator's output into what the frames may claim (the README "Degraded
+// modes" table). The estimator decides Degraded / Fault / NotExcited / Converging / Valid from the inputs it
+// is given; this layer adds what only the ECU knows (a rejected calibration, the start-up window before every
 // required frame has arrived) and decides which fields are SNA.
 
 #include <cstdint>
