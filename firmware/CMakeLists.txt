@@ -1,4 +1,5 @@
-# The ECU application. For now: the Cortex-M start-up, board linker scripts and an on-target codec self-test.
+# The ECU application (app/), the host ECU executable mu_ecu (host/), and for the Cortex-M targets the
+# start-up, board linker scripts and an on-target codec self-test (target/, selftest/).
 add_subdirectory(app)
 
 if(MU_TARGET_BUILD)
