@@ -20,11 +20,12 @@ constexpr int kExitUsage = 2;
 
 bool load_calibration(const mu::host::Options& options, mu::est::Calibration<float>& calibration) {
   if (options.calibration_path.empty()) {
-    return true;  // the compiled-in calibration
+    mu::hal::CompiledInCalibration compiled_in;
+    return compiled_in.load(calibration);
   }
-  mu::hal::CalibrationLoadError error;
-  if (!mu::hal::load_calibration<float>(options.calibration_path, calibration, error)) {
-    std::fprintf(stderr, "mu_ecu: calibration refused: %s\n", error.message.c_str());
+  mu::hal::JsonCalibrationFile file(options.calibration_path);
+  if (!file.load(calibration)) {
+    std::fprintf(stderr, "mu_ecu: calibration refused: %s\n", file.error().message.c_str());
     return false;
   }
   return true;

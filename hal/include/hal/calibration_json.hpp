@@ -35,8 +35,10 @@
 
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "estimator/calibration.hpp"
+#include "hal/calibration_store.hpp"
 
 namespace mu::hal {
 
@@ -62,5 +64,17 @@ bool parse_calibration(std::string_view json_text, const std::string& source_nam
 // newline. A float calibration is written with the shortest decimals that read back to the same floats.
 template <typename Scalar>
 std::string dump_calibration(const est::Calibration<Scalar>& calibration);
+
+// A calibration file as the host ECU's calibration store; error() says why the last load failed.
+class JsonCalibrationFile final : public CalibrationStore {
+ public:
+  explicit JsonCalibrationFile(std::string path) : path_(std::move(path)) {}
+  bool load(est::Calibration<float>& out) override { return load_calibration<float>(path_, out, error_); }
+  const CalibrationLoadError& error() const { return error_; }
+
+ private:
+  std::string path_;
+  CalibrationLoadError error_;
+};
 
 }  // namespace mu::hal
