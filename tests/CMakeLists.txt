@@ -6,7 +6,8 @@ function(mu_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main mu_warnings)
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600)
+  # Generous: the one-hour estimator run takes minutes in the unoptimised sanitizer build.
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 1800)
 endfunction()
 
 # mu_add_test_areas(): every sub-folder of the current folder with a CMakeLists.txt is one test area.
