@@ -1,5 +1,5 @@
 # The ECU application (app/), the host ECU executable mu_ecu (host/), and for the Cortex-M targets the
-# start-up, board linker scripts and an on-target codec self-test (target/, selftest/).
+# start-up, board linker scripts, the target images (target/) and an on-target codec self-test (selftest/).
 add_subdirectory(app)
 
 if(MU_TARGET_BUILD)
@@ -7,9 +7,8 @@ if(MU_TARGET_BUILD)
   set(MU_LINKER_DIR ${CMAKE_CURRENT_SOURCE_DIR}/target/linker)
   set(MU_LINKER_SCRIPT ${MU_LINKER_DIR}/${board}.ld)
 
-  add_library(mu_target_startup OBJECT target/startup.cpp target/semihosting.cpp)
-  target_include_directories(mu_target_startup PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(mu_target_startup PRIVATE mu_warnings)
+  add_library(mu_target_startup OBJECT target/startup.cpp)
+  target_link_libraries(mu_target_startup PUBLIC mu_board_mps2 PRIVATE mu_warnings)
 
   # mu_add_firmware(<name> <sources...>): a bootable ELF for the preset's board, with a map file.
   function(mu_add_firmware name)
@@ -21,6 +20,10 @@ if(MU_TARGET_BUILD)
 
   mu_add_firmware(mu_fw_selftest selftest/codec_selftest.cpp)
   target_link_libraries(mu_fw_selftest PRIVATE mu_ecu_codec mu_e2e)
+
+  # The ECU on a candump log read from the debug host over semihosting (the target HIL test's image).
+  mu_add_firmware(mu_fw_replay target/replay_main.cpp)
+  target_link_libraries(mu_fw_replay PRIVATE mu_firmware_app mu_hal_replay mu_board_mps2)
 endif()
 
 if(NOT MU_TARGET_BUILD)

@@ -34,3 +34,8 @@ if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_include_directories(mu_hal_socketcan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(mu_hal_socketcan PRIVATE mu_warnings)
 endif()
+
+# The MPS2 board (QEMU mps2-an386/an500): SysTick, CMSDK UART, semihosting. Cross builds only.
+if(CMAKE_CROSSCOMPILING)
+  add_subdirectory(board/mps2)
+endif()

@@ -21,6 +21,8 @@ namespace mu::fw {
 
 class Ecu final : private TaskRunner {
  public:
+  // The period at which tick() must be called (the scheduler's time base).
+  static constexpr std::int64_t kTickPeriodUs = 1000;
   // At most this many frames per drain: a flooded bus cannot starve the tick; the rest waits for the next.
   static constexpr std::size_t kMaxFramesPerDrain = 32;
 
@@ -28,7 +30,7 @@ class Ecu final : private TaskRunner {
   Ecu(hal::CanPort& port, const hal::Clock& clock, const hal::CycleCounter& cycles,
       const est::Calibration<float>& calibration);
 
-  // Call once per 1 ms of clock time.
+  // Call once per kTickPeriodUs of clock time.
   void tick();
 
   const EcuDiagnostics& diagnostics() const { return diagnostics_; }

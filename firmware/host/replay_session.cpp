@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/ecu.hpp"
+#include "app/replay_driver.hpp"
 #include "hal/stdio_stream.hpp"
 #include "status_line.hpp"
 
@@ -139,14 +140,14 @@ ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::
   summary.has_records = port.has_records();
   summary.start_us = port.start_us();
   std::int64_t next_status_us = port.start_us() + kStatusPeriodUs;
-  for (; port.has_records() && !port.finished() && !port.output_failed(); port.advance(kTickUs)) {
+  fw::replay_until_finished(port, [&] {
     ecu.tick();
     ++summary.ticks;
     if (status && port.clock().now_us() >= next_status_us) {
       status(port.clock().now_us() - port.start_us(), ecu.diagnostics(), port);
       next_status_us += kStatusPeriodUs;
     }
-  }
+  });
   summary.output_failed = port.output_failed();
   summary.end_us = port.clock().now_us();
   summary.port = port.counters();

@@ -9,10 +9,12 @@
 
 #include <cstdint>
 
+#include "app/ecu.hpp"
+
 namespace mu::host {
 
 // The ECU's tick (fw::Ecu::tick once per millisecond) and the status line's period, live and in replay.
-inline constexpr std::int64_t kTickUs = 1000;
+inline constexpr std::int64_t kTickUs = fw::Ecu::kTickPeriodUs;
 inline constexpr std::int64_t kStatusPeriodUs = 1000000;
 
 struct Release {

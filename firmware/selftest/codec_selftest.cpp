@@ -7,7 +7,7 @@
 
 #include "can_dbc/e2e_p1.hpp"
 #include "mu_ecu_dbc.hpp"
-#include "target/semihosting.hpp"
+#include "board/semihosting.hpp"
 
 namespace {
 
@@ -56,6 +56,6 @@ extern "C" int firmware_main() {
     *out++ = *verdict++;
   }
   *out = '\0';
-  mu::target::semihosting_write(line);
+  mu::board::semihosting_write(line);
   return equal ? 0 : 1;
 }

@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-#include "target/semihosting.hpp"
+#include "board/semihosting.hpp"
 
 extern "C" {
 // Symbols from the linker script.
@@ -25,15 +25,22 @@ void _fini() {}
 [[noreturn]] void Reset_Handler();
 [[noreturn]] void Default_Handler();
 void SysTick_Handler();
+void UART0RX_Handler();
+void UART0TX_Handler();
 }
 
 namespace {
 
 using Handler = void (*)();
 
+// MPS2 external interrupts in use: UART0 RX = IRQ 0, UART0 TX = IRQ 1 (ecosystem.md 7.2). The table runs
+// to the last one used; an interrupt beyond it is never enabled.
+constexpr unsigned kExternalInterrupts = 2;
+
 struct VectorTable {
   std::uint32_t* initial_stack_pointer;
-  Handler handlers[15];
+  Handler exceptions[15];
+  Handler interrupts[kExternalInterrupts];
 };
 
 constexpr std::uintptr_t kCpacr = 0xE000ED88u;  // Coprocessor Access Control Register
@@ -73,6 +80,10 @@ __attribute__((section(".isr_vector"), used)) const VectorTable g_vector_table =
         Default_Handler,  // PendSV
         SysTick_Handler,  // SysTick
     },
+    {
+        UART0RX_Handler,  // IRQ 0
+        UART0TX_Handler,  // IRQ 1
+    },
 };
 
 extern "C" void Reset_Handler() {
@@ -80,14 +91,17 @@ extern "C" void Reset_Handler() {
   enable_fpu();
   __libc_init_array();
   const int status = firmware_main();
-  mu::target::semihosting_exit(status);
+  mu::board::semihosting_exit(status);
 }
 
-// No tick consumer by default; the board HAL overrides this weak definition.
+// No tick or UART consumer by default; the board HAL (board/systick, board/cmsdk_uart) overrides these weak
+// definitions in the images that use them.
 extern "C" __attribute__((weak)) void SysTick_Handler() {}
+extern "C" __attribute__((weak)) void UART0RX_Handler() {}
+extern "C" __attribute__((weak)) void UART0TX_Handler() {}
 
 // An unexpected exception is a firmware defect: report it to the host when one is attached, then stop.
 extern "C" void Default_Handler() {
-  mu::target::semihosting_write("fault: unexpected exception\n");
-  mu::target::semihosting_exit(128);
+  mu::board::semihosting_write("fault: unexpected exception\n");
+  mu::board::semihosting_exit(128);
 }

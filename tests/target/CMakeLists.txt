@@ -11,10 +11,33 @@ set(forbidden "malloc|_malloc_r|calloc|realloc|free|_free_r|_sbrk|_sbrk_r|_Znwj|
 if(MU_CPU STREQUAL "cortex-m4f")
   string(APPEND forbidden "|__aeabi_d[a-z0-9]*")
 endif()
-add_test(NAME target.no_heap_symbols.mu_fw_selftest
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh ${CMAKE_NM} $<TARGET_FILE:mu_fw_selftest> "${forbidden}")
+foreach(image mu_fw_selftest mu_fw_replay)
+  add_test(NAME target.no_heap_symbols.${image}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh ${CMAKE_NM} $<TARGET_FILE:${image}> "${forbidden}")
+endforeach()
+# The check itself, on an object that allocates and uses double: it must fail there.
+add_library(target_forbidden_calls OBJECT data/forbidden_calls.cpp)
+add_test(NAME target.no_heap_symbols.detects_malloc
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh ${CMAKE_NM} $<TARGET_OBJECTS:target_forbidden_calls> "malloc")
+add_test(NAME target.no_heap_symbols.detects_double
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh ${CMAKE_NM} $<TARGET_OBJECTS:target_forbidden_calls> "__aeabi_d[a-z0-9]*")
+set_tests_properties(target.no_heap_symbols.detects_malloc target.no_heap_symbols.detects_double PROPERTIES WILL_FAIL TRUE)
 
 add_test(NAME target.qemu.codec_selftest
          COMMAND ${MU_QEMU_ARM} -M ${MU_QEMU_MACHINE} -nographic -monitor none -serial null
                  -semihosting-config enable=on,target=native -kernel $<TARGET_FILE:mu_fw_selftest>)
 set_tests_properties(target.qemu.codec_selftest PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "selftest MUE_RoadFriction 6C35525319E13603 PASS")
+
+# HIL on the target: scenario logs through the image under QEMU (semihosting replay, -icount shift=0) against
+# the host build on the same logs, scored by mu_eval (target_hil.py). It uses the host preset's tools.
+set(MU_HOST_BUILD_DIR ${PROJECT_SOURCE_DIR}/build/host CACHE PATH "build tree of the host preset (mu_sim, mu_ecu, mu_eval, mu_decode)")
+set(library ${PROJECT_SOURCE_DIR}/host_sim/scenario/library)
+set(hil_scenarios ${library}/paper_straight_braking.json ${library}/paper_straight_35kph.json ${library}/paper_circle_braking.json)
+set(hil_work ${CMAKE_CURRENT_BINARY_DIR}/hil_replay)
+add_test(NAME target.hil.replay_matches_host
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/target_hil.py
+                 --mu-sim ${MU_HOST_BUILD_DIR}/host_sim/tools/mu_sim --mu-ecu ${MU_HOST_BUILD_DIR}/firmware/host/mu_ecu
+                 --mu-eval ${MU_HOST_BUILD_DIR}/host_sim/eval_tools/mu_eval --mu-decode ${MU_HOST_BUILD_DIR}/can_dbc/mu_decode
+                 --dbc ${PROJECT_SOURCE_DIR}/can_dbc/mu_ecu.dbc --qemu ${MU_QEMU_ARM} --machine ${MU_QEMU_MACHINE}
+                 --image $<TARGET_FILE:mu_fw_replay> --work ${hil_work} ${hil_scenarios})
+set_tests_properties(target.hil.replay_matches_host PROPERTIES TIMEOUT 1800 FIXTURES_SETUP target_cost_logs)

@@ -1,0 +1,5 @@
+# Board HAL of the Arm MPS2 FPGA images as QEMU models them: the SysTick time base, the cycle timer, the
+# CMSDK UART driver and semihosting (console, host files, command line, exit).
+add_library(mu_board_mps2 STATIC src/cmsdk_uart.cpp src/cycle_timer.cpp src/semihosting.cpp src/semihosting_file.cpp src/systick.cpp)
+target_include_directories(mu_board_mps2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/hal/include)
+target_link_libraries(mu_board_mps2 PRIVATE mu_warnings)
