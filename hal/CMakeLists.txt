@@ -26,6 +26,12 @@ add_library(mu_hal_replay STATIC src/replay_port.cpp)
 target_include_directories(mu_hal_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mu_hal_replay PUBLIC mu_canlog PRIVATE mu_warnings)
 
+# slcan codec and the CAN port over a SerialLink (a UART on the target, a socket or a test double on the
+# host): fixed buffers, no heap, so host and cross builds both carry it.
+add_library(mu_hal_slcan STATIC src/slcan.cpp src/slcan_port.cpp)
+target_include_directories(mu_hal_slcan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mu_hal_slcan PRIVATE mu_warnings)
+
 add_library(mu_hal_loopback INTERFACE)
 target_include_directories(mu_hal_loopback INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 

@@ -1,9 +1,13 @@
-# HAL port tests (replay, loopback, SocketCAN) and the host ECU's command line. Test names start with
+# HAL port tests (replay, loopback, slcan, SocketCAN) and the host ECU's command line. Test names start with
 # "hal.", so `ctest -R '^hal\.'` selects this area.
 
 mu_add_gtest(hal_replay_test
   SOURCES test_replay_port.cpp
   LIBS mu_hal_replay)
+
+mu_add_gtest(hal_slcan_test
+  SOURCES test_slcan.cpp test_slcan_port.cpp
+  LIBS mu_hal_slcan)
 
 mu_add_gtest(hal_loopback_test
   SOURCES test_loopback_port.cpp test_can_error_frame.cpp
