@@ -14,7 +14,10 @@ if(MU_TARGET_BUILD)
   function(mu_add_firmware name)
     add_executable(${name} ${ARGN})
     target_link_libraries(${name} PRIVATE mu_target_startup mu_warnings)
-    target_link_options(${name} PRIVATE -T${MU_LINKER_SCRIPT} -L${MU_LINKER_DIR} -Wl,-Map=$<TARGET_FILE:${name}>.map)
+    # --emit-relocs keeps the relocations in the ELF (not in the loaded image): the stack analysis reads the
+    # exact set of function addresses taken from them (toolchain/analysis/stack_usage.py).
+    target_link_options(${name} PRIVATE -T${MU_LINKER_SCRIPT} -L${MU_LINKER_DIR} -Wl,-Map=$<TARGET_FILE:${name}>.map
+                        -Wl,--emit-relocs)
     set_target_properties(${name} PROPERTIES LINK_DEPENDS "${MU_LINKER_SCRIPT};${MU_LINKER_DIR}/cortex_m_sections.ld")
   endfunction()
 
@@ -24,6 +27,12 @@ if(MU_TARGET_BUILD)
   # The ECU on a candump log read from the debug host over semihosting (the target HIL test's image).
   mu_add_firmware(mu_fw_replay target/replay_main.cpp)
   target_link_libraries(mu_fw_replay PRIVATE mu_firmware_app mu_hal_replay mu_board_mps2)
+  # The same with the estimator's profiling probes: where the instructions of a step go.
+  mu_add_firmware(mu_fw_profile target/replay_main.cpp target/profile_probes.cpp)
+  target_link_libraries(mu_fw_profile PRIVATE mu_firmware_app_profiled mu_hal_replay mu_board_mps2)
+  # The ECU in real time on SysTick with its CAN bus as slcan over UART0: the product image.
+  mu_add_firmware(mu_fw_slcan target/slcan_main.cpp)
+  target_link_libraries(mu_fw_slcan PRIVATE mu_firmware_app mu_hal_slcan mu_board_mps2)
 endif()
 
 if(NOT MU_TARGET_BUILD)

@@ -9,7 +9,9 @@ set(CMAKE_OBJCOPY arm-none-eabi-objcopy CACHE FILEPATH "")
 set(CMAKE_SIZE arm-none-eabi-size CACHE FILEPATH "")
 set(CMAKE_NM arm-none-eabi-nm CACHE FILEPATH "")
 
-set(MU_COMMON_FLAGS "${MU_MCU_FLAGS} -ffunction-sections -fdata-sections -fstack-usage")
+# -fstack-usage/-fcallgraph-info=su: per-function stack frames (*.su; *.ci keyed by mangled name) for
+# toolchain/analysis/stack_usage.py.
+set(MU_COMMON_FLAGS "${MU_MCU_FLAGS} -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su")
 set(CMAKE_C_FLAGS_INIT "${MU_COMMON_FLAGS}")
 set(CMAKE_CXX_FLAGS_INIT
     "${MU_COMMON_FLAGS} -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit -fno-unwind-tables -fno-asynchronous-unwind-tables")

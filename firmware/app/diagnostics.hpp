@@ -53,7 +53,8 @@ struct EcuDiagnostics {
   SchedulerStats scheduler{};
   std::array<TaskStats, kEcuTaskCount> tasks{};
   std::uint32_t estimator_steps = 0;
-  std::uint32_t step_cycles_last = 0;  // the latest step in CycleCounter ticks, for profiling at full resolution
+  std::uint32_t step_cycles_last =
+      0;  // the latest step in CycleCounter ticks, for profiling at full resolution
   std::uint32_t step_time_last_us = 0;
   std::uint32_t step_time_max_us = 0;
   std::uint32_t filter_resets = 0;

@@ -12,11 +12,11 @@
 #include <cstring>
 
 #include "app/ecu.hpp"
+#include "app/tick_schedule.hpp"
 #include "hal/host_clock.hpp"
 #include "hal/socketcan_port.hpp"
 #include "mu_ecu_dbc.hpp"
 #include "status_line.hpp"
-#include "tick_schedule.hpp"
 
 namespace mu::host {
 namespace {
@@ -114,11 +114,11 @@ int run_live_session(const Options& options, const est::Calibration<float>& cali
   // a tick into each millisecond, so that wake-up jitter of up to half a tick either way still lands in
   // the intended millisecond instead of repeating one and skipping the next.
   ecu.tick();
-  std::int64_t release_us = start_us + kTickUs / 2;
-  std::int64_t next_status_us = start_us + kStatusPeriodUs;
+  std::int64_t release_us = start_us + fw::kTickUs / 2;
+  std::int64_t next_status_us = start_us + fw::kStatusPeriodUs;
   std::uint64_t dropped_releases = 0;
   while (g_stop_requested == 0) {
-    const Release next = next_release(release_us, clock.now_us(), kTickUs);
+    const fw::Release next = fw::next_release(release_us, clock.now_us(), fw::kTickUs);
     release_us = next.at_us;
     dropped_releases += next.dropped;
     if (release_us >= stop_us) {
@@ -132,7 +132,7 @@ int run_live_session(const Options& options, const est::Calibration<float>& cali
     const std::int64_t now_us = clock.now_us();
     if (!options.quiet && now_us >= next_status_us) {
       print_status(now_us - start_us, ecu.diagnostics(), port, dropped_releases);
-      next_status_us += kStatusPeriodUs * (1 + (now_us - next_status_us) / kStatusPeriodUs);
+      next_status_us += fw::kStatusPeriodUs * (1 + (now_us - next_status_us) / fw::kStatusPeriodUs);
     }
   }
   print_status(clock.now_us() - start_us, ecu.diagnostics(), port, dropped_releases);

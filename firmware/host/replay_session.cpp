@@ -139,13 +139,13 @@ ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::
   ReplaySummary summary;
   summary.has_records = port.has_records();
   summary.start_us = port.start_us();
-  std::int64_t next_status_us = port.start_us() + kStatusPeriodUs;
+  std::int64_t next_status_us = port.start_us() + fw::kStatusPeriodUs;
   fw::replay_until_finished(port, [&] {
     ecu.tick();
     ++summary.ticks;
     if (status && port.clock().now_us() >= next_status_us) {
       status(port.clock().now_us() - port.start_us(), ecu.diagnostics(), port);
-      next_status_us += kStatusPeriodUs;
+      next_status_us += fw::kStatusPeriodUs;
     }
   });
   summary.output_failed = port.output_failed();

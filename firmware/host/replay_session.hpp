@@ -5,12 +5,12 @@
 #include <functional>
 
 #include "app/diagnostics.hpp"
+#include "app/tick_schedule.hpp"
 #include "command_line.hpp"
 #include "estimator/calibration.hpp"
 #include "hal/byte_stream.hpp"
 #include "hal/candump_log.hpp"
 #include "hal/replay_port.hpp"
-#include "tick_schedule.hpp"
 
 namespace mu::host {
 

@@ -5,9 +5,9 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "board/semihosting.hpp"
 #include "can_dbc/e2e_p1.hpp"
 #include "mu_ecu_dbc.hpp"
-#include "board/semihosting.hpp"
 
 namespace {
 

@@ -2,22 +2,29 @@
 // transmitted frames to an output log. The same Ecu, replay port and tick loop as the host's
 // `mu_ecu --replay`, so the two output logs can be compared frame by frame (tests/target).
 //
-//   qemu-system-arm -M mps2-an386 ... -semihosting-config enable=on,target=native,arg=mu_fw_replay,arg=IN.log,arg=OUT.log[,arg=COST.txt]
+//   qemu-system-arm -M mps2-an386 ... -semihosting-config
+//   enable=on,target=native,arg=mu_fw_replay,arg=IN.log,arg=OUT.log[,arg=COST.txt]
 //
 // Execution time comes from the board's cycle timer, as on a vehicle controller. With COST.txt, one line
 // per tick is written after the tick: "<tick> <cycles of the tick> <cycles of the estimator step or 0>";
 // under QEMU -icount shift=0 one cycle there is 40 instructions (tests/target/cost_report.py).
 // Exit status: 0 done, 1 an unusable file, 2 a bad command line.
+//
+// Built twice: mu_fw_replay (the product code) and mu_fw_profile, with the estimator's probes compiled in
+// (MU_ESTIMATOR_PROFILE), which also prints where the step's instructions go.
 
 #include <cstdint>
 
 #include "app/ecu.hpp"
 #include "app/replay_driver.hpp"
-#include "board/semihosting_file.hpp"
 #include "board/cycle_timer.hpp"
+#include "board/semihosting_file.hpp"
 #include "hal/calibration_store.hpp"
 #include "hal/replay_port.hpp"
 #include "target/console.hpp"
+#if defined(MU_ESTIMATOR_PROFILE)
+#include "target/profile_probes.hpp"
+#endif
 #include "target/static_object.hpp"
 
 namespace {
@@ -60,8 +67,8 @@ class CostLog {
       return;
     }
     ConsoleLine line;
-    line << tick << " " << static_cast<std::uint64_t>(tick_cycles) << " " << static_cast<std::uint64_t>(step_cycles)
-         << "\n";
+    line << tick << " " << static_cast<std::uint64_t>(tick_cycles) << " "
+         << static_cast<std::uint64_t>(step_cycles) << "\n";
     const char* text = line.c_str();
     std::size_t length = 0;
     while (text[length] != '\0') {
@@ -157,8 +164,11 @@ extern "C" int firmware_main() {
   summary << "mu_fw_replay: replay done: " << ticks << " ticks, "
           << static_cast<std::uint64_t>(port.counters().frames_delivered) << " frames in, "
           << static_cast<std::uint64_t>(port.counters().frames_transmitted) << " out, "
-          << static_cast<std::uint64_t>(port.reader().malformed_lines()) << " malformed lines skipped, final status "
-          << mu::est::to_string(ecu.diagnostics().status);
+          << static_cast<std::uint64_t>(port.reader().malformed_lines())
+          << " malformed lines skipped, final status " << mu::est::to_string(ecu.diagnostics().status);
   summary.print();
+#if defined(MU_ESTIMATOR_PROFILE)
+  mu::target::print_profile(ecu.diagnostics().estimator_steps);
+#endif
   return 0;
 }

@@ -14,7 +14,7 @@ extern std::uint32_t _sbss;
 extern std::uint32_t _ebss;
 extern std::uint32_t _estack;
 
-void __libc_init_array();
+void __libc_init_array();  // NOLINT(bugprone-reserved-identifier): newlib's name
 // The application entry. Not called main(): ISO C++ forbids calling main, and nothing else runs first.
 int firmware_main();
 
@@ -47,7 +47,7 @@ constexpr std::uintptr_t kCpacr = 0xE000ED88u;  // Coprocessor Access Control Re
 
 void enable_fpu() {
   // Full access to CP10/CP11 must be granted before the first floating-point instruction executes.
-  auto* cpacr = reinterpret_cast<volatile std::uint32_t*>(kCpacr);
+  auto* cpacr = reinterpret_cast<volatile std::uint32_t*>(kCpacr);  // NOLINT(performance-no-int-to-ptr): MMIO
   *cpacr = *cpacr | (0xFu << 20);
   __asm volatile("dsb\n\tisb" ::: "memory");
 }

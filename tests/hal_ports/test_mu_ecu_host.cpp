@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "app/tick_schedule.hpp"
 #include "command_line.hpp"
 #include "status_line.hpp"
-#include "tick_schedule.hpp"
 
 namespace mu::host {
 namespace {
@@ -86,19 +86,19 @@ TEST(hal, CommandLineRefusals) {
 }
 
 TEST(hal, ReleaseFollowsTheGridWhenOnTime) {
-  EXPECT_EQ(next_release(5000, 5400, 1000).at_us, 6000);
-  EXPECT_EQ(next_release(5000, 5400, 1000).dropped, 0U);
+  EXPECT_EQ(fw::next_release(5000, 5400, 1000).at_us, 6000);
+  EXPECT_EQ(fw::next_release(5000, 5400, 1000).dropped, 0U);
   // Late by less than one period: the next tick runs at once, still on its grid point.
-  EXPECT_EQ(next_release(5000, 6999, 1000).at_us, 6000);
-  EXPECT_EQ(next_release(5000, 6999, 1000).dropped, 0U);
+  EXPECT_EQ(fw::next_release(5000, 6999, 1000).at_us, 6000);
+  EXPECT_EQ(fw::next_release(5000, 6999, 1000).dropped, 0U);
 }
 
 TEST(hal, ReleaseAfterAStallDropsTheMissedTicksInsteadOfBursting) {
   // Woke at 9.5 ms after the 5 ms tick: grid points 6, 7, 8 are gone, 9 runs now, 10 is next.
-  const Release late = next_release(5000, 9500, 1000);
+  const fw::Release late = fw::next_release(5000, 9500, 1000);
   EXPECT_EQ(late.at_us, 9000);
   EXPECT_EQ(late.dropped, 3U);
-  const Release after = next_release(late.at_us, 9600, 1000);
+  const fw::Release after = fw::next_release(late.at_us, 9600, 1000);
   EXPECT_EQ(after.at_us, 10000);
   EXPECT_EQ(after.dropped, 0U);
   // Simulate a loop whose every 7th tick takes 3.4 ms: never two releases at or before the same instant.
@@ -107,7 +107,7 @@ TEST(hal, ReleaseAfterAStallDropsTheMissedTicksInsteadOfBursting) {
   std::uint32_t dropped = 0;
   for (int tick = 1; tick <= 700; ++tick) {
     now = std::max(now, release) + (tick % 7 == 0 ? 3400 : 200);
-    const Release next = next_release(release, now, 1000);
+    const fw::Release next = fw::next_release(release, now, 1000);
     EXPECT_EQ(next.at_us % 1000, 0);
     EXPECT_GT(next.at_us, release);
     EXPECT_GT(next.at_us + 1000, now);  // at most one release already due: no burst

@@ -1,5 +1,9 @@
 # Checks of the cross-built firmware: what is linked in, and whether it runs under QEMU.
+# On the host only the harness's own tests (the slcan streamer against an in-process fake adapter).
 if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME target.slcan_stream_unittest
+           COMMAND Python3::Interpreter -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR} -p test_slcan_stream.py)
+  set_tests_properties(target.slcan_stream_unittest PROPERTIES TIMEOUT 120)
   return()
 endif()
 
@@ -11,7 +15,7 @@ set(forbidden "malloc|_malloc_r|calloc|realloc|free|_free_r|_sbrk|_sbrk_r|_Znwj|
 if(MU_CPU STREQUAL "cortex-m4f")
   string(APPEND forbidden "|__aeabi_d[a-z0-9]*")
 endif()
-foreach(image mu_fw_selftest mu_fw_replay)
+foreach(image mu_fw_selftest mu_fw_replay mu_fw_profile mu_fw_slcan)
   add_test(NAME target.no_heap_symbols.${image}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh ${CMAKE_NM} $<TARGET_FILE:${image}> "${forbidden}")
 endforeach()
@@ -19,9 +23,12 @@ endforeach()
 add_library(target_forbidden_calls OBJECT data/forbidden_calls.cpp)
 add_test(NAME target.no_heap_symbols.detects_malloc
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh ${CMAKE_NM} $<TARGET_OBJECTS:target_forbidden_calls> "malloc")
-add_test(NAME target.no_heap_symbols.detects_double
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh ${CMAKE_NM} $<TARGET_OBJECTS:target_forbidden_calls> "__aeabi_d[a-z0-9]*")
-set_tests_properties(target.no_heap_symbols.detects_malloc target.no_heap_symbols.detects_double PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(target.no_heap_symbols.detects_malloc PROPERTIES WILL_FAIL TRUE)
+if(MU_CPU STREQUAL "cortex-m4f")  # the M7's FPU computes in double itself: no helper call to find there
+  add_test(NAME target.no_heap_symbols.detects_double
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh ${CMAKE_NM} $<TARGET_OBJECTS:target_forbidden_calls> "__aeabi_d[a-z0-9]*")
+  set_tests_properties(target.no_heap_symbols.detects_double PROPERTIES WILL_FAIL TRUE)
+endif()
 
 add_test(NAME target.qemu.codec_selftest
          COMMAND ${MU_QEMU_ARM} -M ${MU_QEMU_MACHINE} -nographic -monitor none -serial null
@@ -41,3 +48,23 @@ add_test(NAME target.hil.replay_matches_host
                  --dbc ${PROJECT_SOURCE_DIR}/can_dbc/mu_ecu.dbc --qemu ${MU_QEMU_ARM} --machine ${MU_QEMU_MACHINE}
                  --image $<TARGET_FILE:mu_fw_replay> --work ${hil_work} ${hil_scenarios})
 set_tests_properties(target.hil.replay_matches_host PROPERTIES TIMEOUT 1800 FIXTURES_SETUP target_cost_logs)
+
+# Cost on the target from the HIL run's cost files: at most 60 000 instructions per estimator step (under 4 %
+# of a 168 MHz Cortex-M4F at 100 Hz).
+set(cost_files)
+foreach(scenario ${hil_scenarios})
+  get_filename_component(stem ${scenario} NAME_WE)
+  list(APPEND cost_files ${hil_work}/${stem}_consistent_cost.txt)
+endforeach()
+add_test(NAME target.cost.instructions_per_step
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cost_report.py --step-limit 60000
+                 --json ${CMAKE_CURRENT_BINARY_DIR}/cost_${MU_CPU}.json ${cost_files})
+set_tests_properties(target.cost.instructions_per_step PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED target_cost_logs)
+# Worst-case stack (call graph from -fcallgraph-info) and flash/RAM from the image (toolchain/analysis).
+# The product image (slcan) and the replay image are held to the issue's budget: flash at most 128 KiB,
+# static RAM plus the worst-case stack at most 32 KiB; the stack must fit the linker's 16 KiB reserve.
+include(${CMAKE_CURRENT_SOURCE_DIR}/analysis/analysis.cmake)
+mu_add_footprint_checks(mu_fw_selftest FLASH_LIMIT 8192 RAM_LIMIT 4096 STACK_LIMIT 2048)
+foreach(image mu_fw_slcan mu_fw_replay)
+  mu_add_footprint_checks(${image} FLASH_LIMIT 131072 RAM_LIMIT 32768 STACK_LIMIT 16384)
+endforeach()

@@ -197,8 +197,8 @@ constexpr Raw round_saturate(Real scaled, Raw raw_min, Raw raw_max) {
     return raw_max;
   }
   // Here raw_min < scaled < raw_max, so a type at least as wide as Raw (and at least 32 bits) holds the
-  // truncated value and its rounding step. Not always 64 bits: on a single-precision FPU a float-to-int64 conversion is a
-  // libgcc call that computes in double, while float-to-int32 is one instruction.
+  // truncated value and its rounding step. Not always 64 bits: on a single-precision FPU a float-to-int64
+  // conversion is a libgcc call that computes in double, while float-to-int32 is one instruction.
   using Wide32 = std::conditional_t<std::is_signed_v<Raw>, std::int32_t, std::uint32_t>;
   using Wide64 = std::conditional_t<std::is_signed_v<Raw>, std::int64_t, std::uint64_t>;
   using Wide = std::conditional_t<(sizeof(Raw) <= sizeof(std::int32_t)), Wide32, Wide64>;

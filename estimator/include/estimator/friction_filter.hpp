@@ -18,6 +18,7 @@
 #include "estimator/calibration.hpp"
 #include "estimator/fusion.hpp"
 #include "estimator/magic_formula.hpp"
+#include "estimator/profile.hpp"
 #include "estimator/scalar_math.hpp"
 #include "estimator/types.hpp"
 #include "estimator/ukf.hpp"
@@ -112,13 +113,19 @@ class FrictionFilter {
   // The measurement model h(x) for one sigma point, public so tests can build consistent data with it.
   static MeasurementVector predict(const VehicleParams<Scalar>& vehicle, const FrictionState<Scalar>& x,
                                    const FrictionMeasurement<Scalar>& m) {
+    return predict(WheelForceMap<Scalar>(vehicle, m.front_steer_angle), x, m);
+  }
+
+  // The same with the step's force-to-body map built once (it holds the steering rotations).
+  static MeasurementVector predict(const WheelForceMap<Scalar>& forces_to_body,
+                                   const FrictionState<Scalar>& x, const FrictionMeasurement<Scalar>& m) {
     PerWheel<Scalar> force_x{};
     PerWheel<Scalar> force_y{};
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
       force_x[wheel] = x(mu_x_index(wheel)) * m.normalised_force[wheel].fx;
       force_y[wheel] = x(mu_y_index(wheel)) * m.normalised_force[wheel].fy;
     }
-    const BodyAcceleration<Scalar> body = body_acceleration(vehicle, force_x, force_y, m.front_steer_angle);
+    const BodyAcceleration<Scalar> body = forces_to_body.apply(force_x, force_y);
     MeasurementVector z;
     z(kRowLongAccel) = body.longitudinal;
     z(kRowLatAccel) = body.lateral;
@@ -167,6 +174,7 @@ class FrictionFilter {
   }
 
   void update(const FrictionMeasurement<Scalar>& m, FrictionStepResult<Scalar>& result) {
+    MU_PROFILE_SCOPE(kFrictionUpdate);
     MeasurementVector z = MeasurementVector::Zero();
     Mask active = Mask::Zero();
     z(kRowLongAccel) = m.measured.longitudinal;
@@ -195,7 +203,7 @@ class FrictionFilter {
       frozen_x[wheel] = !result.excited_x[wheel];
       frozen_y[wheel] = !result.excited_y[wheel];
     }
-    const VehicleParams<Scalar>& vehicle = vehicle_;
+    const WheelForceMap<Scalar> forces_to_body(vehicle_, m.front_steer_angle);
     const auto h = [&](const FrictionState<Scalar>& sigma_point) {
       FrictionState<Scalar> x = sigma_point;
       for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
@@ -206,7 +214,7 @@ class FrictionFilter {
           x(mu_y_index(wheel)) = held(mu_y_index(wheel));
         }
       }
-      return predict(vehicle, x, m);
+      return predict(forces_to_body, x, m);
     };
     const UkfUpdateResult<Scalar> outcome = filter_.update(z, h, measurement_noise(), Gate::kApply, active);
     result.status.merge(outcome.status);
@@ -251,14 +259,13 @@ class FrictionFilter {
   }
 
   void hold_unexcited(const FrictionStepResult<Scalar>& result) {
+    MU_PROFILE_SCOPE(kHold);
+    typename Filter::StateMask hold = Filter::StateMask::Constant(false);
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
-      if (!result.excited_x[wheel]) {
-        filter_.hold_state(mu_x_index(wheel), tuning_.unexcited_variance_bound);
-      }
-      if (!result.excited_y[wheel]) {
-        filter_.hold_state(mu_y_index(wheel), tuning_.unexcited_variance_bound);
-      }
+      hold(mu_x_index(wheel)) = !result.excited_x[wheel];
+      hold(mu_y_index(wheel)) = !result.excited_y[wheel];
     }
+    filter_.hold_states(hold, tuning_.unexcited_variance_bound);
   }
 
   VehicleParams<Scalar> vehicle_;

@@ -24,6 +24,7 @@
 #include "estimator/input_guard.hpp"
 #include "estimator/motion_estimator.hpp"
 #include "estimator/normalisation.hpp"
+#include "estimator/profile.hpp"
 #include "estimator/scalar_math.hpp"
 #include "estimator/tyre_model.hpp"
 #include "estimator/vehicle_model.hpp"
@@ -93,6 +94,7 @@ class MuEstimator {
   }
 
   const EstimatorOutput<Scalar>& step(const EstimatorInputs<Scalar>& raw_inputs) {
+    MU_PROFILE_SCOPE(kStep);
     const EstimatorInputs<Scalar> in = guard_.check(raw_inputs, output_.long_velocity);
     output_.input_faults = guard_.faults();
     const Scalar dt = math::clamp(in.dt, calibration_.motion.dt_min, calibration_.motion.dt_max);
@@ -238,6 +240,7 @@ class MuEstimator {
     m.slip_ratio = slips.slip_ratio;
     m.slip_angle = slips.slip_angle;
     const Scalar reference_peak = adjacent_.selected().peak.mu;
+    MU_PROFILE_SCOPE(kTyreModel);
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
       const bool usable = slips.slip_ratio_valid[wheel] && slips.slip_angle_valid[wheel];
       m.slips_usable[wheel] = usable;
@@ -311,6 +314,7 @@ class MuEstimator {
       wheels[wheel].normal_force = loads.normal_force[wheel];
       wheels[wheel].informed = friction_.informed(wheel);
     }
+    MU_PROFILE_SCOPE(kFusion);
     const FrictionState<Scalar>& x = friction_.state();
     const FusedEstimate<Scalar> fused = fuse(calibration_.fusion, calibration_.wheel_combination,
                                              adjacent_.selected(), x, friction_.covariance(), wheels);

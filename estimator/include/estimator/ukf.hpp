@@ -22,6 +22,7 @@
 #include <type_traits>
 
 #include "estimator/cholesky_guard.hpp"
+#include "estimator/profile.hpp"
 #include "estimator/scalar_math.hpp"
 
 namespace mu::est {
@@ -163,6 +164,7 @@ class Ukf {
   using MeasurementMatrix = Eigen::Matrix<Scalar, NZ, NZ>;
   using CrossMatrix = Eigen::Matrix<Scalar, NX, NZ>;
   using MeasurementMask = Eigen::Matrix<bool, NZ, 1>;  // true: the row takes part in the update
+  using StateMask = Eigen::Matrix<bool, NX, 1>;        // true: the state is held (hold_states)
   static constexpr std::size_t kNumSigmaPoints = 2u * static_cast<std::size_t>(NX) + 1u;
 
   struct Config {
@@ -297,8 +299,24 @@ class Ukf {
   // updated consistently (a Kalman update with r > 0 keeps P positive definite), which clipping would
   // not. Config::variance_min(i) wins over a smaller bound. Returns whether P was changed.
   bool hold_state(Eigen::Index i, Scalar variance_bound) {
+    if (i < 0 || i >= NX) {
+      status_ = UkfStatus{};
+      status_.set(UkfFlag::kInvalidHoldRequest);
+      publish_status();
+      return false;
+    }
+    StateMask hold = StateMask::Constant(false);
+    hold(i) = true;
+    return hold_states(hold, variance_bound);
+  }
+
+  // hold_state for every state i with hold(i) set, in index order (each pseudo-observation sees the
+  // covariance the previous one left, as successive hold_state calls would), with one backup and one
+  // settle for the set: the finite check, symmetrisation and clamps run once, not once per state. The
+  // variance_min clamp is then applied after the set, not between its members.
+  bool hold_states(const StateMask& hold, Scalar variance_bound) {
     status_ = UkfStatus{};
-    const bool applied = hold_state_unpublished(i, variance_bound);
+    const bool applied = hold_states_unpublished(hold, variance_bound);
     publish_status();
     return applied;
   }
@@ -373,6 +391,7 @@ class Ukf {
   }
 
   bool factorise_covariance() {
+    MU_PROFILE_SCOPE(kCholesky);
     const CholeskyOutcome outcome =
         factorise_with_repair(covariance_, sigma_llt_, config_.jitter_relative, config_.cholesky_retries);
     counters_.cholesky_retries += outcome.retries;
@@ -490,6 +509,7 @@ class Ukf {
 
   template <typename MeasurementModel>
   bool predict_measurements(MeasurementModel& h, const MeasurementMask& active) {
+    MU_PROFILE_SCOPE(kSigmaPoints);
     for (std::size_t k = 0; k < kNumSigmaPoints; ++k) {
       predicted_measurements_[k] = MeasurementVector(h(sigma_point(k)));
       if (!active_rows_finite(predicted_measurements_[k], active)) {
@@ -504,6 +524,7 @@ class Ukf {
   // S = Pzz + R and Pxz. The centre point has no state offset, and the offsets of points i and i + n
   // are +/- the same column, so Pxz = Wi sum_i offset_i (Z_i - Z_{i+n})^T with no cancellation.
   void sample_innovation_covariance(const MeasurementMatrix& R) {
+    MU_PROFILE_SCOPE(kCovariances);
     const std::size_t n = static_cast<std::size_t>(NX);
     innovation_covariance_ = R;
     cross_covariance_.setZero();
@@ -546,6 +567,7 @@ class Ukf {
   }
 
   bool factorise_innovation_covariance(const MeasurementMatrix& R, const MeasurementMask& active) {
+    MU_PROFILE_SCOPE(kCholesky);
     if (well_conditioned(innovation_covariance_, R, active)) {
       innovation_llt_.compute(innovation_covariance_);
       if (factor_is_usable(innovation_llt_)) {
@@ -572,6 +594,7 @@ class Ukf {
   // One column at a time: Eigen's matrix right-hand-side solve goes through its level-3 blocking,
   // which references malloc and static cache sizes; the vector solve does not.
   void apply_gain() {
+    MU_PROFILE_SCOPE(kGain);
     for (Eigen::Index j = 0; j < NX; ++j) {
       gain_column_ = cross_covariance_.row(j).transpose();
       innovation_llt_.solveInPlace(gain_column_);
@@ -579,24 +602,32 @@ class Ukf {
     }
     save_backup();
     state_.noalias() += gain_transposed_.transpose() * innovation_;
-    covariance_.noalias() -= gain_transposed_.transpose() * cross_covariance_.transpose();
+    // Coefficient-based: for an 8x7 by 7x8 product Eigen would otherwise take its blocked GEMM kernel,
+    // which is built for large matrices (more code, and slower at this size on the target).
+    covariance_.noalias() -= gain_transposed_.transpose().lazyProduct(cross_covariance_.transpose());
   }
 
-  bool hold_state_unpublished(Eigen::Index i, Scalar variance_bound) {
-    if (i < 0 || i >= NX || !(variance_bound > Scalar(0)) || !math::is_finite(variance_bound)) {
+  bool hold_states_unpublished(const StateMask& hold, Scalar variance_bound) {
+    if (!(variance_bound > Scalar(0)) || !math::is_finite(variance_bound)) {
       status_.set(UkfFlag::kInvalidHoldRequest);
       return false;
     }
-    const Scalar variance = covariance_(i, i);
-    if (!(variance > variance_bound) || !math::is_finite(variance)) {
-      return false;
+    bool changed = false;
+    for (Eigen::Index i = 0; i < NX; ++i) {
+      const Scalar variance = covariance_(i, i);
+      if (!hold(i) || !(variance > variance_bound) || !math::is_finite(variance)) {
+        continue;
+      }
+      if (!changed) {
+        save_backup();
+        changed = true;
+      }
+      held_column_ = covariance_.col(i);
+      // 1 / (P(i,i) + r) with r = b P(i,i) / (P(i,i) - b), written without forming r.
+      const Scalar inverse_innovation_variance = (variance - variance_bound) / (variance * variance);
+      covariance_.noalias() -= inverse_innovation_variance * held_column_ * held_column_.transpose();
     }
-    save_backup();
-    held_column_ = covariance_.col(i);
-    // 1 / (P(i,i) + r) with r = b P(i,i) / (P(i,i) - b), written without forming r.
-    const Scalar inverse_innovation_variance = (variance - variance_bound) / (variance * variance);
-    covariance_.noalias() -= inverse_innovation_variance * held_column_ * held_column_.transpose();
-    return settle_estimate();
+    return changed && settle_estimate();
   }
 
   void flag_non_finite_input() {

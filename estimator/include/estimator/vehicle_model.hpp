@@ -81,16 +81,6 @@ Scalar wheel_steer_angle(Scalar front_steer_angle, std::size_t wheel) {
   return is_front(wheel) ? front_steer_angle : Scalar(0);
 }
 
-template <typename Scalar>
-PlaneVector<Scalar> rotate_wheel_to_body(PlaneVector<Scalar> wheel_frame, Scalar steer_angle) {
-  const Scalar c = math::cos(steer_angle);
-  const Scalar s = math::sin(steer_angle);
-  PlaneVector<Scalar> body;
-  body.x = wheel_frame.x * c - wheel_frame.y * s;
-  body.y = wheel_frame.x * s + wheel_frame.y * c;
-  return body;
-}
-
 // Body specific force and yaw acceleration, the right-hand sides of (1)-(3) divided by m and I_z.
 // Because the IMU measures a_x = dv_x/dt - v_y r and a_y = dv_y/dt + v_x r, these compare directly
 // with the accelerometer readings.
@@ -103,29 +93,58 @@ struct BodyAcceleration {
 
 // Tyre forces are in each wheel's own frame (Fx along the wheel heading, Fy to its left) [N].
 // Summing M_z = x F_Y - y F_X over the four contact points reproduces (3) term by term.
+//
+// The map is linear in the forces and depends on the steering angle only through the wheel rotations. The
+// UKF evaluates it at every sigma point of a step with the same angle, so the rotations (a sine and a
+// cosine per wheel) are computed once, when the map is built, not at each of the 17 points.
+template <typename Scalar>
+class WheelForceMap {
+ public:
+  WheelForceMap(const VehicleParams<Scalar>& params, Scalar front_steer_angle)
+      : mass_(params.mass), yaw_inertia_(params.yaw_inertia) {
+    for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
+      const Scalar steer = wheel_steer_angle(front_steer_angle, wheel);
+      cos_steer_[wheel] = math::cos(steer);
+      sin_steer_[wheel] = math::sin(steer);
+      position_[wheel] = wheel_position(params, wheel);
+    }
+  }
+
+  BodyAcceleration<Scalar> apply(const PerWheel<Scalar>& wheel_force_x,
+                                 const PerWheel<Scalar>& wheel_force_y) const {
+    Scalar force_x = Scalar(0);
+    Scalar force_y = Scalar(0);
+    Scalar yaw_moment = Scalar(0);
+    for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
+      // The wheel frame rotated by the wheel's steering angle into body axes.
+      const Scalar c = cos_steer_[wheel];
+      const Scalar s = sin_steer_[wheel];
+      const Scalar body_x = wheel_force_x[wheel] * c - wheel_force_y[wheel] * s;
+      const Scalar body_y = wheel_force_x[wheel] * s + wheel_force_y[wheel] * c;
+      force_x += body_x;
+      force_y += body_y;
+      yaw_moment += position_[wheel].x * body_y - position_[wheel].y * body_x;
+    }
+    BodyAcceleration<Scalar> acceleration;
+    acceleration.longitudinal = force_x / mass_;
+    acceleration.lateral = force_y / mass_;
+    acceleration.yaw = yaw_moment / yaw_inertia_;
+    return acceleration;
+  }
+
+ private:
+  Scalar mass_;
+  Scalar yaw_inertia_;
+  PerWheel<Scalar> cos_steer_{};
+  PerWheel<Scalar> sin_steer_{};
+  PerWheel<PlaneVector<Scalar>> position_{};
+};
+
 template <typename Scalar>
 BodyAcceleration<Scalar> body_acceleration(const VehicleParams<Scalar>& params,
                                            const PerWheel<Scalar>& wheel_force_x,
                                            const PerWheel<Scalar>& wheel_force_y, Scalar front_steer_angle) {
-  Scalar force_x = Scalar(0);
-  Scalar force_y = Scalar(0);
-  Scalar yaw_moment = Scalar(0);
-  for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
-    PlaneVector<Scalar> wheel_force;
-    wheel_force.x = wheel_force_x[wheel];
-    wheel_force.y = wheel_force_y[wheel];
-    const PlaneVector<Scalar> body_force =
-        rotate_wheel_to_body(wheel_force, wheel_steer_angle(front_steer_angle, wheel));
-    const PlaneVector<Scalar> position = wheel_position(params, wheel);
-    force_x += body_force.x;
-    force_y += body_force.y;
-    yaw_moment += position.x * body_force.y - position.y * body_force.x;
-  }
-  BodyAcceleration<Scalar> acceleration;
-  acceleration.longitudinal = force_x / params.mass;
-  acceleration.lateral = force_y / params.mass;
-  acceleration.yaw = yaw_moment / params.yaw_inertia;
-  return acceleration;
+  return WheelForceMap<Scalar>(params, front_steer_angle).apply(wheel_force_x, wheel_force_y);
 }
 
 template <typename Scalar>

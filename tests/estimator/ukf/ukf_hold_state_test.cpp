@@ -52,6 +52,40 @@ TEST(ukf, HoldStateIsAZeroInnovationUpdateThatMeetsTheBound) {
   EXPECT_FALSE(ukf.status().any());
 }
 
+// hold_states on a set: the same sequence of scalar updates as hold_state on each member in index order
+// (only the symmetrisation between them is skipped), with x untouched and every held variance at the bound.
+TEST(ukf, HoldStatesEqualsSuccessiveHoldStateCalls) {
+  for (unsigned seed = 1; seed <= 200; ++seed) {
+    const MatX P = random_covariance(seed);
+    const VecX x = VecX::LinSpaced(0.1, 0.9);
+    Filter together;
+    Filter one_by_one;
+    ASSERT_TRUE(together.initialise(x, P));
+    ASSERT_TRUE(one_by_one.initialise(x, P));
+    Filter::StateMask hold = Filter::StateMask::Constant(false);
+    std::mt19937 rng(seed);
+    for (Eigen::Index i = 0; i < kNx; ++i) {
+      hold(i) = (rng() & 1u) != 0u;
+    }
+    const double bound = 0.5 * P.diagonal().minCoeff();
+    bool any_changed = false;
+    for (Eigen::Index i = 0; i < kNx; ++i) {
+      if (hold(i)) {
+        any_changed = one_by_one.hold_state(i, bound) || any_changed;
+      }
+    }
+    EXPECT_EQ(together.hold_states(hold, bound), any_changed) << "seed " << seed;
+    EXPECT_EQ(together.state(), x);
+    EXPECT_LT(max_abs_difference(together.covariance(), one_by_one.covariance()), 1e-14) << "seed " << seed;
+    for (Eigen::Index i = 0; i < kNx; ++i) {
+      if (hold(i)) {
+        EXPECT_LE(together.covariance()(i, i), bound * (1.0 + 1e-12)) << "seed " << seed << " state " << i;
+      }
+    }
+    EXPECT_GT(min_eigenvalue(together.covariance()), 0.0);
+  }
+}
+
 TEST(ukf, HoldStateRejectsInvalidRequests) {
   Filter ukf;
   EXPECT_FALSE(ukf.hold_state(-1, 0.1));

@@ -22,18 +22,12 @@ constexpr std::uint32_t kIntTx = 1u << 0;
 constexpr std::uint32_t kIntRx = 1u << 1;
 constexpr std::uint32_t kMinBaudDivisor = 16u;
 
-constexpr std::uintptr_t kUart0Base = 0x40004000u;
-constexpr unsigned kUart0RxIrq = 0u;
-constexpr unsigned kUart0TxIrq = 1u;
-
-CmsdkUart g_uart0(kUart0Base, kUart0RxIrq, kUart0TxIrq);
+CmsdkUart g_uart0;
 
 // Main-loop code that shares the transmitter with the TX interrupt masks interrupts around it.
 class InterruptLock {
  public:
-  InterruptLock() {
-    __asm volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask_)::"memory");
-  }
+  InterruptLock() { __asm volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask_)::"memory"); }
   ~InterruptLock() { __asm volatile("msr primask, %0" ::"r"(primask_) : "memory"); }
   InterruptLock(const InterruptLock&) = delete;
   InterruptLock& operator=(const InterruptLock&) = delete;
@@ -50,13 +44,14 @@ volatile std::uint32_t& CmsdkUart::reg(std::uintptr_t offset) const { return boa
 
 bool CmsdkUart::tx_full() const { return (reg(kState) & kStateTxFull) != 0u; }
 
-void CmsdkUart::start(std::uint32_t baud_divisor) {
+void CmsdkUart::start(const Instance& instance, std::uint32_t baud_divisor) {
+  base_ = instance.base;
   reg(kCtrl) = 0u;
   reg(kBaudDiv) = baud_divisor < kMinBaudDivisor ? kMinBaudDivisor : baud_divisor;
   reg(kIntStatus) = kIntTx | kIntRx;
   reg(kCtrl) = kCtrlTxEnable | kCtrlRxEnable | kCtrlTxInterrupt | kCtrlRxInterrupt;
-  nvic::enable(rx_irq_);
-  nvic::enable(tx_irq_);
+  nvic::enable(instance.rx_irq);
+  nvic::enable(instance.tx_irq);
 }
 
 void CmsdkUart::on_rx_interrupt() {

@@ -26,4 +26,11 @@ void CycleTimer::start() {
 
 std::uint32_t CycleTimer::now() const { return kFullRange - reg(kValue); }
 
+std::int64_t TimerClock::now_us() const {
+  const std::uint32_t count = timer_.now();
+  elapsed_counts_ += count - last_count_;  // modulo 2^32: right across one wrap
+  last_count_ = count;
+  return static_cast<std::int64_t>(elapsed_counts_ / (kSysclkHz / 1'000'000u));
+}
+
 }  // namespace mu::board

@@ -22,7 +22,9 @@ class ByteRing {
   static_assert(Capacity != 0U && (Capacity & (Capacity - 1U)) == 0U, "a power of two, for the index mask");
 
  public:
-  std::size_t size() const { return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire); }
+  std::size_t size() const {
+    return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire);
+  }
   std::size_t space() const { return Capacity - size(); }
 
   bool push(std::uint8_t byte) {
@@ -58,16 +60,24 @@ class CmsdkUart final : public hal::SerialLink {
 
   struct Counters {
     std::uint32_t rx_bytes = 0;
-    std::uint32_t rx_dropped = 0;  // the ring was full: the main loop did not read for too long
+    std::uint32_t rx_dropped = 0;   // the ring was full: the main loop did not read for too long
     std::uint32_t rx_overruns = 0;  // the UART's own one-byte buffer was overwritten
     std::uint32_t tx_bytes = 0;
   };
 
-  constexpr CmsdkUart(std::uintptr_t base, unsigned rx_irq, unsigned tx_irq)
-      : base_(base), rx_irq_(rx_irq), tx_irq_(tx_irq) {}
+  // Which UART: its registers and interrupt numbers.
+  struct Instance {
+    std::uintptr_t base;
+    unsigned rx_irq;
+    unsigned tx_irq;
+  };
+
+  // Nothing is touched until start(). All members start at zero, so the driver and its 4 KiB of rings are
+  // in .bss, not copied from flash into .data.
+  CmsdkUart() = default;
 
   // Enables the transmitter, the receiver and their interrupts. `baud_divisor` = SYSCLK / baud (>= 16).
-  void start(std::uint32_t baud_divisor);
+  void start(const Instance& instance, std::uint32_t baud_divisor);
   // From the UART's RX and TX interrupt handlers only.
   void on_rx_interrupt();
   void on_tx_interrupt();
@@ -85,9 +95,7 @@ class CmsdkUart final : public hal::SerialLink {
   // Moves queued bytes into the transmitter while it has room. Callers keep it from racing itself.
   void feed_transmitter();
 
-  std::uintptr_t base_;
-  unsigned rx_irq_;
-  unsigned tx_irq_;
+  std::uintptr_t base_ = 0;
   ByteRing<kRxBufferSize> rx_ring_{};
   ByteRing<kTxBufferSize> tx_ring_{};
   volatile std::uint32_t rx_bytes_ = 0;
@@ -96,7 +104,9 @@ class CmsdkUart final : public hal::SerialLink {
   volatile std::uint32_t tx_bytes_ = 0;
 };
 
-// UART0 of the MPS2 board (QEMU's first -serial), with its RX/TX interrupt handlers defined alongside.
+// UART0 of the MPS2 board (QEMU's first -serial): RX = IRQ 0, TX = IRQ 1 (ecosystem.md 7.2). Its interrupt
+// handlers are defined with the driver.
+inline constexpr CmsdkUart::Instance kUart0{0x40004000u, 0u, 1u};
 CmsdkUart& uart0();
 
 }  // namespace mu::board

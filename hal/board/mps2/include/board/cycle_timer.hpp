@@ -24,4 +24,18 @@ class CycleTimer final : public hal::CycleCounter {
 // Timer 0 of the board.
 CycleTimer& cycle_timer();
 
+// Monotonic microseconds since the timer's start, extended past the 32-bit wrap in software. It keeps the
+// previous reading, so it must be read from one context only (the main loop) and at least once per wrap
+// (171 s); the 1 ms tick loop does both.
+class TimerClock final : public hal::Clock {
+ public:
+  explicit TimerClock(const CycleTimer& timer) : timer_(timer), last_count_(timer.now()) {}
+  std::int64_t now_us() const override;
+
+ private:
+  const CycleTimer& timer_;
+  mutable std::uint32_t last_count_;
+  mutable std::uint64_t elapsed_counts_ = 0;
+};
+
 }  // namespace mu::board

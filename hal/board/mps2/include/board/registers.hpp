@@ -6,7 +6,7 @@
 namespace mu::board {
 
 inline volatile std::uint32_t& reg(std::uintptr_t address) {
-  return *reinterpret_cast<volatile std::uint32_t*>(address);
+  return *reinterpret_cast<volatile std::uint32_t*>(address);  // NOLINT(performance-no-int-to-ptr): MMIO
 }
 
 // MPS2 FPGA images AN386/AN500: every peripheral and the core run from SYSCLK.

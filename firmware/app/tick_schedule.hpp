@@ -1,5 +1,5 @@
 #pragma once
-// The tick period, and the release times of the live 1 ms tick on CLOCK_MONOTONIC.
+// The tick period, and the release times of a real-time 1 ms tick (host CLOCK_MONOTONIC, target timer).
 //
 // Ticks are released on a fixed grid (start + k * period) with absolute sleeps, so the period does not
 // drift with the loop's own execution time. A loop that wakes late runs one tick at once, on the latest
@@ -11,10 +11,10 @@
 
 #include "app/ecu.hpp"
 
-namespace mu::host {
+namespace mu::fw {
 
 // The ECU's tick (fw::Ecu::tick once per millisecond) and the status line's period, live and in replay.
-inline constexpr std::int64_t kTickUs = fw::Ecu::kTickPeriodUs;
+inline constexpr std::int64_t kTickUs = Ecu::kTickPeriodUs;
 inline constexpr std::int64_t kStatusPeriodUs = 1000000;
 
 struct Release {
@@ -32,4 +32,4 @@ constexpr Release next_release(std::int64_t previous_us, std::int64_t now_us, st
   return Release{next_us + passed * period_us, static_cast<std::uint32_t>(passed)};
 }
 
-}  // namespace mu::host
+}  // namespace mu::fw
