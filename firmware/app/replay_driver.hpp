@@ -4,6 +4,10 @@
 // image both run this loop, so they tick at the same virtual times.
 //
 //   replay_until_finished(port, [&] { ecu.tick(); });
+//
+// The tick times can be disturbed on purpose (host `mu_ecu --tick-jitter`): each tick then runs on its
+// grid point plus the lateness that `late_us()` returns (0 to one tick less 1 us), as on a loaded
+// real-time target, so the estimator's sensitivity to the timing of its steps can be measured offline.
 
 #include "app/ecu.hpp"
 #include "hal/replay_port.hpp"
@@ -14,6 +18,17 @@ template <typename TickFunction>
 void replay_until_finished(hal::ReplayPort& port, TickFunction&& tick) {
   for (; port.has_records() && !port.finished() && !port.output_failed(); port.advance(Ecu::kTickPeriodUs)) {
     tick();
+  }
+}
+
+template <typename TickFunction, typename LatenessFunction>
+void replay_until_finished(hal::ReplayPort& port, TickFunction&& tick, LatenessFunction&& late_us) {
+  std::int64_t grid_us = port.clock().now_us();
+  while (port.has_records() && !port.finished() && !port.output_failed()) {
+    const std::int64_t lateness_us = late_us();
+    port.advance(grid_us + lateness_us - port.clock().now_us());
+    tick();
+    grid_us += Ecu::kTickPeriodUs;
   }
 }
 

@@ -25,7 +25,12 @@ void Scheduler::tick(std::int64_t now_us, TaskRunner& runner) {
     started_ = true;
   }
   const std::int64_t elapsed = now_us - start_us_;
-  const std::int64_t tick = elapsed / kTickUs;
+  // The nearest grid point, not the one below: the grid is anchored at the first call, and a real-time
+  // caller's ticks jitter around their grid points on either side of that first phase. With the floor,
+  // a tick that came earlier in its period than the first one read as a repeat of the previous tick and
+  // was dropped (mu_ecu --tick-jitter 300 lost a quarter of the output frames). Up to half a tick early
+  // or late now lands on the right tick.
+  const std::int64_t tick = (elapsed + kTickUs / 2) / kTickUs;
   if (elapsed < 0 || tick < current_tick_) {
     saturating_increment(stats_.clock_faults);
     return;

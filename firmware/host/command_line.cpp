@@ -10,13 +10,17 @@ namespace mu::host {
 
 const char* const kUsage =
     "usage: mu_ecu --can IFACE [--duration SECONDS] [--rt-priority N] [--calib FILE] [--quiet]\n"
-    "       mu_ecu --replay IN.log --out OUT.log [--tx-interface NAME] [--calib FILE] [--quiet]\n"
+    "       mu_ecu --replay IN.log --out OUT.log [--tx-interface NAME] [--tick-jitter US [--seed N]]\n"
+    "              [--calib FILE] [--quiet]\n"
     "  --can IFACE        run live on a SocketCAN interface (e.g. vcan0, can0), 1 ms tick\n"
     "  --duration SECONDS live only: stop after this long (default: run until SIGINT/SIGTERM)\n"
     "  --rt-priority N    live only: run under SCHED_FIFO priority N (1..99) with memory locked\n"
     "  --replay IN.log    run offline on a candump log, on the log's time, as fast as the CPU allows\n"
     "  --out OUT.log      replay only: candump log of the ECU's output frames\n"
     "  --tx-interface N   replay only: interface name written on the output lines (default can0)\n"
+    "  --tick-jitter US   replay only: run each 1 ms tick up to US microseconds (0..999) late, at random, "
+    "as\n"
+    "                     a loaded real-time target does; --seed N (default 1) picks the sequence\n"
     "  --calib FILE       calibration file (format mu_ecu-calibration-1); default: compiled-in\n"
     "  --quiet            no status line per second on stderr\n"
     "exit status: 0 done, 1 a file, interface or calibration could not be used, 2 bad command line\n";
@@ -26,7 +30,8 @@ namespace {
 constexpr std::size_t kMaxLinuxInterfaceName = 15;  // IFNAMSIZ - 1
 constexpr std::size_t kMaxLogInterfaceName = 16;    // canlog::kMaxInterfaceLength
 constexpr double kMaxDurationSeconds = 1.0e6;
-constexpr int kMaxRtPriority = 99;  // sched_get_priority_max(SCHED_FIFO) on Linux
+constexpr int kMaxRtPriority = 99;              // sched_get_priority_max(SCHED_FIFO) on Linux
+constexpr std::int64_t kMaxTickJitterUs = 999;  // below one tick: a tick is late, never skipped
 
 // A whitespace-delimited token of printable ASCII, as candump writes interface names.
 bool is_token(const std::string& text, std::size_t max_length) {
@@ -53,6 +58,15 @@ bool parse_seconds(const std::string& text, std::int64_t& out_us) {
   }
   out_us = static_cast<std::int64_t>(std::llround(seconds * 1.0e6));
   return out_us > 0;
+}
+
+// A decimal number from 0 to `max`, nothing else.
+bool parse_bounded(const std::string& text, std::uint64_t max, std::uint64_t& out) {
+  if (text.empty() || text.size() > 10U || text.find_first_not_of("0123456789") != std::string::npos) {
+    return false;
+  }
+  out = std::stoull(text);
+  return out <= max;
 }
 
 bool parse_priority(const std::string& text, int& out) {
@@ -141,7 +155,30 @@ class Parser {
       return parse_priority(text, out.rt_priority) ||
              fail("--rt-priority: \"" + text + "\" is not a priority from 1 to 99");
     }
+    if (word == "--tick-jitter" || word == "--seed") {
+      std::string text;
+      if (!value(word, text)) {
+        return false;
+      }
+      return numeric(word, text, out);
+    }
     return fail("unknown option " + word);
+  }
+
+  bool numeric(const std::string& word, const std::string& text, Options& out) {
+    std::uint64_t number = 0;
+    if (word == "--tick-jitter") {
+      if (!parse_bounded(text, kMaxTickJitterUs, number)) {
+        return fail("--tick-jitter: \"" + text + "\" is not a number of microseconds from 0 to 999");
+      }
+      out.tick_jitter_us = static_cast<std::int64_t>(number);
+      return true;
+    }
+    if (!parse_bounded(text, 0xFFFFFFFFU, number)) {
+      return fail("--seed: \"" + text + "\" is not a number from 0 to 4294967295");
+    }
+    out.seed = static_cast<std::uint32_t>(number);
+    return true;
   }
 
   bool given(const char* option) const { return seen_.count(option) != 0U; }
@@ -159,7 +196,7 @@ class Parser {
     }
     if (live) {
       out.mode = Mode::kLive;
-      for (const char* option : {"--out", "--tx-interface"}) {
+      for (const char* option : {"--out", "--tx-interface", "--tick-jitter", "--seed"}) {
         if (given(option)) {
           return fail(std::string(option) + " is for --replay only");
         }
@@ -176,6 +213,9 @@ class Parser {
     }
     if (!given("--out")) {
       return fail("--replay needs --out OUT.log");
+    }
+    if (given("--seed") && !given("--tick-jitter")) {
+      return fail("--seed picks the --tick-jitter sequence: give --tick-jitter too");
     }
     return is_token(out.tx_interface, kMaxLogInterfaceName) ||
            fail("--tx-interface: \"" + out.tx_interface + "\" is not an interface name (1 to 16 characters)");

@@ -17,7 +17,9 @@ struct Options {
   std::string tx_interface = "can0";  // --tx-interface: interface name on the output log's lines
   bool quiet = false;                 // --quiet: no status line per second
   std::int64_t duration_us = 0;       // --duration (live): stop after this long; 0 = at SIGINT/SIGTERM
-  int rt_priority = 0;  // --rt-priority (live): SCHED_FIFO priority 1..99; 0 = normal scheduling
+  int rt_priority = 0;              // --rt-priority (live): SCHED_FIFO priority 1..99; 0 = normal scheduling
+  std::int64_t tick_jitter_us = 0;  // --tick-jitter (replay): each tick up to this late; 0 = on the grid
+  std::uint32_t seed = 1;           // --seed (replay, with --tick-jitter): the lateness sequence
 };
 
 extern const char* const kUsage;

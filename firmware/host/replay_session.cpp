@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <random>
 #include <string>
 
 #include "app/ecu.hpp"
@@ -132,7 +133,7 @@ void print_summary(const ReplaySummary& summary, double wall_seconds) {
 
 ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::DiagnosticSink* diagnostics,
                          const est::Calibration<float>& calibration, const hal::ReplayOptions& options,
-                         const ReplayStatus& status) {
+                         const ReplayStatus& status, const TickJitter& jitter) {
   hal::ReplayPort port(input, output, diagnostics, options);
   const hal::VirtualCycleCounter cycles(port.clock());
   fw::Ecu ecu(port, port.clock(), cycles, calibration);
@@ -140,14 +141,21 @@ ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::
   summary.has_records = port.has_records();
   summary.start_us = port.start_us();
   std::int64_t next_status_us = port.start_us() + fw::kStatusPeriodUs;
-  fw::replay_until_finished(port, [&] {
+  const auto tick = [&] {
     ecu.tick();
     ++summary.ticks;
     if (status && port.clock().now_us() >= next_status_us) {
       status(port.clock().now_us() - port.start_us(), ecu.diagnostics(), port);
       next_status_us += fw::kStatusPeriodUs;
     }
-  });
+  };
+  if (jitter.max_us > 0) {
+    std::mt19937 generator(jitter.seed);
+    std::uniform_int_distribution<std::int64_t> lateness(0, jitter.max_us);
+    fw::replay_until_finished(port, tick, [&] { return lateness(generator); });
+  } else {
+    fw::replay_until_finished(port, tick);
+  }
   summary.output_failed = port.output_failed();
   summary.end_us = port.clock().now_us();
   summary.port = port.counters();
@@ -174,7 +182,9 @@ int run_replay_session(const Options& options, const est::Calibration<float>& ca
   const ReplayStatus status = options.quiet ? ReplayStatus{} : ReplayStatus{print_status};
 
   const auto wall_start = std::chrono::steady_clock::now();
-  const ReplaySummary summary = replay_log(source, sink, &reporter, calibration, replay_options, status);
+  const TickJitter jitter{options.tick_jitter_us, options.seed};
+  const ReplaySummary summary =
+      replay_log(source, sink, &reporter, calibration, replay_options, status, jitter);
   const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall_start;
 
   if (source.error() != 0) {

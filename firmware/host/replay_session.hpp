@@ -32,9 +32,15 @@ using ReplayStatus =
 
 // The whole replay over streams: one Ecu::tick per millisecond of log time until the port is finished
 // (or the output fails). The execution-time counter is virtual, so the output depends on the log only.
+// Disturbed tick times (mu_ecu --tick-jitter): each tick up to max_us late, uniformly, from `seed`.
+struct TickJitter {
+  std::int64_t max_us = 0;
+  std::uint32_t seed = 1;
+};
+
 ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::DiagnosticSink* diagnostics,
                          const est::Calibration<float>& calibration, const hal::ReplayOptions& options,
-                         const ReplayStatus& status);
+                         const ReplayStatus& status, const TickJitter& jitter = TickJitter{});
 
 // `mu_ecu --replay`: files, messages on stderr, exit status (0, or 1 for an unusable file).
 int run_replay_session(const Options& options, const est::Calibration<float>& calibration);

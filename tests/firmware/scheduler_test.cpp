@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <random>
 #include <vector>
 
 #include "fakes.hpp"
@@ -109,11 +110,27 @@ TEST_F(SchedulerTest, TasksOfOneTickRunInTableOrder) {
 
 TEST_F(SchedulerTest, SecondCallWithinATickRunsNothing) {
   run_tick(0);
-  run_tick(0, 999);
+  run_tick(0, 499);  // still nearer to tick 0 than to tick 1
   EXPECT_EQ(runner.runs.size(), 1u);
   EXPECT_EQ(scheduler.stats().repeated_calls, 1u);
   run_tick(1);
   EXPECT_EQ(runner.runs.size(), 2u);
+}
+
+// A real-time loop's ticks jitter around their grid points on both sides of the first call's phase: each
+// must still run exactly once (with the tick number rounded down, every tick that came earlier in its
+// period than the first one read as a repeat and was lost).
+TEST_F(SchedulerTest, TicksJitteringAroundTheFirstPhaseAreAllRun) {
+  std::mt19937 rng(11u);
+  std::uniform_int_distribution<std::int64_t> jitter(-450, 450);
+  run_tick(0);
+  for (std::int64_t t = 1; t <= 2000; ++t) {
+    run_tick(t, jitter(rng));
+  }
+  EXPECT_EQ(scheduler.stats().repeated_calls, 0u);
+  EXPECT_EQ(scheduler.stats().skipped_ticks, 0u);
+  EXPECT_EQ(scheduler.current_tick(), 2000);
+  EXPECT_EQ(ticks_of(0).size(), 2001u);
 }
 
 TEST_F(SchedulerTest, ClockGoingBackwardsIsCountedAndIgnored) {
@@ -201,9 +218,11 @@ TEST(SchedulerDeadline, LateReleaseCountsTowardsTheDeadline) {
   RecordingRunner runner{scheduler, cycles};
   runner.cost(0, 300);
   scheduler.tick(0, runner);
-  scheduler.tick(1000 + 600, runner);  // 600 us late + 300 us: 900 us, in time
+  scheduler.tick(1000 + 450, runner);  // 450 us late + 300 us: 750 us, in time
   EXPECT_EQ(scheduler.task(0).deadline_misses, 0u);
-  scheduler.tick(2000 + 800, runner);  // 800 us late + 300 us: 1100 us
+  runner.clear_costs();
+  runner.cost(0, 600);
+  scheduler.tick(2000 + 450, runner);  // 450 us late + 600 us: 1050 us
   EXPECT_EQ(scheduler.task(0).deadline_misses, 1u);
   EXPECT_EQ(scheduler.stats().tick_overruns, 0u);  // the tick itself took 300 us
 }

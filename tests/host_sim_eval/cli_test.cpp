@@ -81,7 +81,9 @@ void write_log(const fs::path& path, double mu) {
 class MuEvalCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / "mu_eval_cli_test";
+    // One directory per test: ctest runs the tests of this fixture in parallel processes.
+    dir_ = fs::path(::testing::TempDir()) / "mu_eval_cli_test" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -28,7 +28,9 @@ bool gnuplot_installed() { return std::system("gnuplot --version > /dev/null 2>&
 class PlotFilesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / "mu_eval_plot_test";
+    // One directory per test: ctest runs the tests of this fixture in parallel processes.
+    dir_ = fs::path(::testing::TempDir()) / "mu_eval_plot_test" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
     for (int k = 0; k <= 200; ++k) {
       const double t = 0.01 * k;

@@ -49,6 +49,15 @@ add_test(NAME target.hil.replay_matches_host
                  --image $<TARGET_FILE:mu_fw_replay> --work ${hil_work} ${hil_scenarios})
 set_tests_properties(target.hil.replay_matches_host PROPERTIES TIMEOUT 1800 FIXTURES_SETUP target_cost_logs)
 
+# The real-time image with its CAN bus as slcan over UART0 (a Unix socket): one scenario streamed in real
+# time, the returned frames checked (slcan_hil.py). RUN_SERIAL: it runs on wall-clock time.
+add_test(NAME target.hil.slcan_stream
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/slcan_hil.py --qemu ${MU_QEMU_ARM} --machine ${MU_QEMU_MACHINE}
+                 --image $<TARGET_FILE:mu_fw_slcan> --mu-decode ${MU_HOST_BUILD_DIR}/can_dbc/mu_decode
+                 --mu-ecu ${MU_HOST_BUILD_DIR}/firmware/host/mu_ecu --stream ${CMAKE_CURRENT_SOURCE_DIR}/slcan_stream.py
+                 --log ${hil_work}/paper_straight_35kph_consistent.log --work ${CMAKE_CURRENT_BINARY_DIR}/hil_slcan)
+set_tests_properties(target.hil.slcan_stream PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE FIXTURES_REQUIRED target_cost_logs)
+
 # Cost on the target from the HIL run's cost files: at most 60 000 instructions per estimator step (under 4 %
 # of a 168 MHz Cortex-M4F at 100 Hz).
 set(cost_files)

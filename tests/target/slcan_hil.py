@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""HIL test of the real-time image over slcan: a scenario log streamed into mu_fw_slcan under QEMU.
+
+QEMU exposes UART0 as a Unix socket; slcan_stream.py opens the channel, streams the log's frames in real
+time and records every frame the ECU sends back. The returned frames are checked:
+  * the session itself: every streamed frame answered, nothing malformed coming back (slcan_stream's status);
+  * the contract: every frame decodes against the DBC with valid E2E (mu_decode --strict: CRC and counter
+    sequence per frame), no unknown IDs;
+  * the schedule is alive: each of the five output frames at no less than --min-rate of its nominal rate.
+    QEMU without -icount runs the core on the host's time, and its translation pauses and the byte-by-byte
+    UART hand-over make the ECU drop late ticks (by design: it skips, it does not bunch); the exact schedule
+    and the estimate are verified frame by frame in the deterministic replay HIL (target_hil.py).
+The ECU's last MUE_RoadFriction is printed next to the host replay's of the same log. It is not a pass
+criterion: under QEMU's real time it differs from run to run (README, Known limits).
+"""
+import argparse
+import pathlib
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+CYCLES_MS = {"0x300": 10, "0x301": 20, "0x302": 20, "0x303": 20, "0x310": 100}
+
+
+def decode(decoder, path):
+    result = subprocess.run([str(decoder), "--strict", str(path)], capture_output=True, text=True, check=False)
+    return result.returncode, result.stdout.splitlines(), result.stderr.strip()
+
+
+def last_road_friction(lines):
+    for line in reversed(lines):
+        if " 0x300 " in line:
+            status = re.search(r"MUE_Status=(\S+)", line).group(1)
+            mu = re.search(r"MUE_MuPeak=(\S+)", line).group(1)
+            return status, mu
+    return None, None
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    for tool in ("qemu", "image", "mu-decode", "mu-ecu", "stream", "log"):
+        parser.add_argument(f"--{tool}", required=True, type=pathlib.Path)
+    parser.add_argument("--machine", required=True)
+    parser.add_argument("--work", required=True, type=pathlib.Path)
+    parser.add_argument("--min-rate", type=float, default=0.5)
+    args = parser.parse_args()
+    args.work.mkdir(parents=True, exist_ok=True)
+    returned = args.work / "slcan_returned.log"
+    host_out = args.work / "host_replay.log"
+
+    failures = []
+    with tempfile.TemporaryDirectory() as sockets:
+        socket_path = pathlib.Path(sockets) / "uart0.sock"
+        qemu = subprocess.Popen([str(args.qemu), "-M", args.machine, "-nographic", "-monitor", "none",
+                                 "-chardev", f"socket,id=uart0,path={socket_path},server=on,wait=off",
+                                 "-serial", "chardev:uart0", "-kernel", str(args.image)],
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        try:
+            started = time.monotonic()
+            stream = subprocess.run([sys.executable, str(args.stream), "--socket", str(socket_path), "--log",
+                                     str(args.log), "--out", str(returned), "--tail", "1"],
+                                    capture_output=True, text=True, timeout=600, check=False)
+            seconds = time.monotonic() - started
+        finally:
+            qemu.kill()
+            qemu_output, _ = qemu.communicate()
+    summary = stream.stderr.strip().splitlines()
+    print(summary[-1] if summary else "(slcan_stream printed nothing)")
+    if stream.returncode != 0:
+        failures.append(f"slcan_stream exited {stream.returncode}: {stream.stderr.strip()}\n{qemu_output}")
+        streamed_seconds = seconds
+    else:
+        streamed_seconds = seconds - 1.0  # the tail
+
+    status, lines, decoder_summary = decode(args.mu_decode, returned)
+    print(decoder_summary)
+    if status != 0:
+        failures.append(f"mu_decode --strict failed on the returned frames: {decoder_summary}")
+    match = re.search(r"(\d+) unknown IDs, (\d+) E2E errors", decoder_summary)
+    if not match or match.group(1) != "0" or match.group(2) != "0":
+        failures.append(f"returned frames with unknown IDs or E2E errors: {decoder_summary}")
+    for frame_id, cycle_ms in CYCLES_MS.items():
+        count = sum(1 for line in lines if f" {frame_id} " in line)
+        expected = streamed_seconds * 1000.0 / cycle_ms
+        print(f"{frame_id}: {count} frames in {streamed_seconds:.1f} s (nominal {expected:.0f})")
+        if count < args.min_rate * expected:
+            failures.append(f"{frame_id}: {count} frames, fewer than {args.min_rate} x {expected:.0f}")
+
+    subprocess.run([str(args.mu_ecu), "--quiet", "--replay", str(args.log), "--out", str(host_out)], check=True)
+    _, host_lines, _ = decode(args.mu_decode, host_out)
+    target_status, target_mu = last_road_friction(lines)
+    host_status, host_mu = last_road_friction(host_lines)
+    print(f"last MUE_RoadFriction (reported, not checked): slcan status {target_status} mu {target_mu}; "
+          f"host replay status {host_status} mu {host_mu}")
+    if target_status is None:
+        failures.append("no MUE_RoadFriction came back")
+
+    for failure in failures:
+        print("FAIL:", failure)
+    print(f"slcan HIL: {len(failures)} failures")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
