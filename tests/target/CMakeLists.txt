@@ -69,6 +69,16 @@ add_test(NAME target.cost.instructions_per_step
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cost_report.py --step-limit 60000
                  --json ${CMAKE_CURRENT_BINARY_DIR}/cost_${MU_CPU}.json ${cost_files})
 set_tests_properties(target.cost.instructions_per_step PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED target_cost_logs)
+# Where the instructions of a step go: mu_fw_profile (the estimator's probes compiled in) on one HIL log.
+add_test(NAME target.cost.profile
+         COMMAND ${MU_QEMU_ARM} -M ${MU_QEMU_MACHINE} -nographic -monitor none -serial null
+                 -icount shift=0,align=off,sleep=off
+                 -semihosting-config enable=on,target=native,arg=mu_fw_profile,arg=paper_straight_braking_consistent.log,arg=profile_output.log
+                 -kernel $<TARGET_FILE:mu_fw_profile>
+         WORKING_DIRECTORY ${hil_work})
+set_tests_properties(target.cost.profile PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED target_cost_logs
+                     PASS_REGULAR_EXPRESSION "profile: step calls [1-9]")
+
 # Worst-case stack (call graph from -fcallgraph-info) and flash/RAM from the image (toolchain/analysis).
 # The product image (slcan) and the replay image are held to the issue's budget: flash at most 128 KiB,
 # static RAM plus the worst-case stack at most 32 KiB; the stack must fit the linker's 16 KiB reserve.

@@ -22,7 +22,8 @@ constexpr std::uint32_t kIntTx = 1u << 0;
 constexpr std::uint32_t kIntRx = 1u << 1;
 constexpr std::uint32_t kMinBaudDivisor = 16u;
 
-CmsdkUart g_uart0;
+CmsdkUart::Buffers g_uart0_buffers;
+CmsdkUart g_uart0(g_uart0_buffers);
 
 // Main-loop code that shares the transmitter with the TX interrupt masks interrupts around it.
 class InterruptLock {

@@ -72,9 +72,16 @@ class CmsdkUart final : public hal::SerialLink {
     unsigned tx_irq;
   };
 
-  // Nothing is touched until start(). All members start at zero, so the driver and its 4 KiB of rings are
-  // in .bss, not copied from flash into .data.
-  CmsdkUart() = default;
+  // The rings live outside the driver object: the driver has a vtable pointer, so it is initialised
+  // from flash (.data), and the 4 KiB of zeroed rings would be copied along with it; on their own they
+  // are .bss.
+  struct Buffers {
+    ByteRing<kRxBufferSize> rx;
+    ByteRing<kTxBufferSize> tx;
+  };
+
+  // Nothing is touched until start().
+  explicit constexpr CmsdkUart(Buffers& buffers) : rx_ring_(buffers.rx), tx_ring_(buffers.tx) {}
 
   // Enables the transmitter, the receiver and their interrupts. `baud_divisor` = SYSCLK / baud (>= 16).
   void start(const Instance& instance, std::uint32_t baud_divisor);
@@ -96,8 +103,8 @@ class CmsdkUart final : public hal::SerialLink {
   void feed_transmitter();
 
   std::uintptr_t base_ = 0;
-  ByteRing<kRxBufferSize> rx_ring_{};
-  ByteRing<kTxBufferSize> tx_ring_{};
+  ByteRing<kRxBufferSize>& rx_ring_;
+  ByteRing<kTxBufferSize>& tx_ring_;
   volatile std::uint32_t rx_bytes_ = 0;
   volatile std::uint32_t rx_dropped_ = 0;
   volatile std::uint32_t rx_overruns_ = 0;
