@@ -1,4 +1,4 @@
-// mu_fw_slcan: the ECU as it runs on a vehicle controller, in real time on the board's SysTick, with its
+// mu_fw_slcan: the ECU as it runs on a vehicle controller, in real time on the board's timer, with its
 // CAN bus carried as slcan (Lawicel ASCII) lines over UART0. Under QEMU the UART is a Unix socket on the
 // host (-chardev socket,... -serial chardev:...), into which tests/target/slcan_stream.py streams a
 // scenario log and from which it collects the ECU's frames.
@@ -35,7 +35,6 @@ void wait_for_interrupt() { __asm volatile("wfi" ::: "memory"); }
 extern "C" int firmware_main() {
   mu::hal::CompiledInCalibration store;
   static_cast<void>(store.load(g_calibration));
-  mu::board::SysTickTimer& wake_up = mu::board::system_timer();
   mu::board::CycleTimer& cycles = mu::board::cycle_timer();
   mu::board::CmsdkUart& uart = mu::board::uart0();
   cycles.start();
@@ -43,7 +42,7 @@ extern "C" int firmware_main() {
   uart.start(mu::board::kUart0, kBaudDivisor);
   auto& port = g_port.construct(uart, clock);
   auto& ecu = g_ecu.construct(port, clock, cycles, g_calibration);
-  wake_up.start();
+  mu::board::start_systick_wakeup();
 
   std::int64_t release_us = clock.now_us();
   for (;;) {

@@ -94,8 +94,8 @@ extern "C" void Reset_Handler() {
   mu::board::semihosting_exit(status);
 }
 
-// No tick or UART consumer by default; the board HAL (board/systick, board/cmsdk_uart) overrides these weak
-// definitions in the images that use them.
+// Empty by default. The UART driver (board/cmsdk_uart) overrides its two in the images that use it; the
+// SysTick interrupt only wakes the core from WFI (board/systick), so its handler stays empty.
 extern "C" __attribute__((weak)) void SysTick_Handler() {}
 extern "C" __attribute__((weak)) void UART0RX_Handler() {}
 extern "C" __attribute__((weak)) void UART0TX_Handler() {}
