@@ -23,9 +23,9 @@ using Json = nlohmann::ordered_json;  // keeps the schema's order in the written
 
 // The loader must know every field. The sizes (LP64 layout) trip when Calibration gains or loses one:
 // then add it to or remove it from visit_calibration, and update the size here.
-static_assert(sizeof(est::Calibration<double>) == 576,
+static_assert(sizeof(est::Calibration<double>) == 632,
               "est::Calibration<double> changed: update visit_calibration in calibration_json.cpp");
-static_assert(sizeof(est::Calibration<float>) == 288,
+static_assert(sizeof(est::Calibration<float>) == 316,
               "est::Calibration<float> changed: update visit_calibration in calibration_json.cpp");
 
 // ---------------------------------------------------------------------------------------------- units
@@ -46,9 +46,9 @@ constexpr Unit kMetre{"m", "mm", 1.0e-3L};
 constexpr Unit kSquareMetre{"m^2", nullptr, 0.0L};
 constexpr Unit kKilogramPerCubicMetre{"kg/m^3", nullptr, 0.0L};
 constexpr Unit kNewton{"N", "kN", 1.0e3L};
-constexpr Unit kNewtonPerRadian{"N/rad", "N/deg", 1.0L / kPerDegree};
 constexpr Unit kMetrePerSecond{"m/s", "km/h", 1000.0L / 3600.0L};
 constexpr Unit kMetrePerSecondSquared{"m/s^2", "g", kStandardGravity};
+constexpr Unit kMetrePerSecondPerRootSecond{"m/s/sqrt(s)", nullptr, 0.0L};
 constexpr Unit kRadian{"rad", "deg", kPerDegree};
 constexpr Unit kRadianPerSecond{"rad/s", "deg/s", kPerDegree};
 constexpr Unit kRadianPerSecondSquared{"rad/s^2", "deg/s^2", kPerDegree};
@@ -129,7 +129,8 @@ constexpr std::array<Named<est::Normaliser>, 2> kNormalisers{{
     {"mf_own_peak", est::Normaliser::kMfOwnPeak},
     {"adjacent_road_peak", est::Normaliser::kAdjacentRoadPeak},
 }};
-constexpr std::array<Named<est::FusionMode>, 3> kFusionModes{{
+constexpr std::array<Named<est::FusionMode>, 4> kFusionModes{{
+    {"information_weighted", est::FusionMode::kInformationWeighted},
     {"peak_area_at_slip_angle", est::FusionMode::kPeakAreaAtSlipAngle},
     {"slip_weighted", est::FusionMode::kSlipWeighted},
     {"inverse_variance", est::FusionMode::kInverseVariance},
@@ -201,8 +202,7 @@ void visit_calibration(Visitor& root, Cal& c) {
     s.physical("rolling_radius", v.rolling_radius, kMetre, kPositive);
     s.physical("wheel_inertia", v.wheel_inertia, kKilogramSquareMetre, kPositive);
     s.plain("steering_ratio", v.steering_ratio, kPositive);
-    s.physical("cornering_stiffness_front", v.cornering_stiffness_front, kNewtonPerRadian, kPositive);
-    s.physical("cornering_stiffness_rear", v.cornering_stiffness_rear, kNewtonPerRadian, kPositive);
+    s.plain("rolling_resistance", v.rolling_resistance, kNonNegative);
     s.physical("min_wheel_load", v.min_wheel_load, kNewton, kPositive);
     s.flag("use_roll_stiffness_split", v.use_roll_stiffness_split);
     s.plain("roll_stiffness_front_share", v.roll_stiffness_front_share, kFraction);
@@ -252,6 +252,12 @@ void visit_calibration(Visitor& root, Cal& c) {
     s.plain("variance_min", f.variance_min, kPositive);
     s.plain("variance_max", f.variance_max, kPositive);
     s.plain("unexcited_variance_bound", f.unexcited_variance_bound, kPositive);
+    s.plain("coefficient_deviation_sd", f.coefficient_deviation_sd, kPositive);
+    s.plain("coefficient_deviation_noise", f.coefficient_deviation_noise, kPositive);
+    s.physical("long_velocity_error_sd", f.long_velocity_error_sd, kMetrePerSecond, kPositive);
+    s.physical("lat_velocity_error_sd", f.lat_velocity_error_sd, kMetrePerSecond, kPositive);
+    s.physical("long_velocity_drift", f.long_velocity_drift, kMetrePerSecondPerRootSecond, kPositive);
+    s.physical("lat_velocity_drift", f.lat_velocity_drift, kMetrePerSecondPerRootSecond, kPositive);
     s.physical("accel_noise", f.accel_noise, kMetrePerSecondSquared, kPositive);
     s.physical("yaw_accel_noise", f.yaw_accel_noise, kRadianPerSecondSquared, kPositive);
     s.physical("wheel_force_noise", f.wheel_force_noise, kNewton, kPositive);
@@ -272,6 +278,8 @@ void visit_calibration(Visitor& root, Cal& c) {
     s.plain("valid_max_band_width", c.status.valid_max_band_width, kPositive);
     s.physical("min_informed_time", c.status.min_informed_time, kSecond, kNonNegative);
     s.count("fault_recovery_steps", c.status.fault_recovery_steps, 0u);
+    s.plain("max_mean_nis", c.status.max_mean_nis, kPositive);
+    s.physical("nis_window_time", c.status.nis_window_time, kSecond, kPositive);
   });
   root.section("limits", [&c](auto& s) {
     auto& l = c.limits;
@@ -296,7 +304,6 @@ const char* validation_field(est::CalibrationError error) {
       return "";
     case est::CalibrationError::kVehicleGeometry:
     case est::CalibrationError::kVehicleMass:
-    case est::CalibrationError::kCorneringStiffness:
       return "vehicle";
     case est::CalibrationError::kRollingRadius:
       return "vehicle.rolling_radius";

@@ -10,7 +10,7 @@
 namespace mu::test {
 
 // The comparison must name every field; the size (LP64 layout) trips when Calibration gains or loses one.
-static_assert(sizeof(est::Calibration<double>) == 576, "Calibration changed: update compare_calibrations");
+static_assert(sizeof(est::Calibration<double>) == 632, "Calibration changed: update compare_calibrations");
 
 struct FieldComparison {
   std::size_t compared = 0;
@@ -38,8 +38,7 @@ FieldComparison compare_calibrations(const est::Calibration<Scalar>& a, const es
   MU_COMPARE_FIELD(vehicle.rolling_radius);
   MU_COMPARE_FIELD(vehicle.wheel_inertia);
   MU_COMPARE_FIELD(vehicle.steering_ratio);
-  MU_COMPARE_FIELD(vehicle.cornering_stiffness_front);
-  MU_COMPARE_FIELD(vehicle.cornering_stiffness_rear);
+  MU_COMPARE_FIELD(vehicle.rolling_resistance);
   MU_COMPARE_FIELD(vehicle.min_wheel_load);
   MU_COMPARE_FIELD(vehicle.use_roll_stiffness_split);
   MU_COMPARE_FIELD(vehicle.roll_stiffness_front_share);
@@ -77,6 +76,14 @@ FieldComparison compare_calibrations(const est::Calibration<Scalar>& a, const es
   MU_COMPARE_FIELD(filter.variance_min);
   MU_COMPARE_FIELD(filter.variance_max);
   MU_COMPARE_FIELD(filter.unexcited_variance_bound);
+  MU_COMPARE_FIELD(filter.coefficient_deviation_sd);
+  MU_COMPARE_FIELD(filter.coefficient_deviation_noise);
+  MU_COMPARE_FIELD(filter.long_velocity_error_sd);
+  MU_COMPARE_FIELD(filter.lat_velocity_error_sd);
+  MU_COMPARE_FIELD(filter.long_velocity_drift);
+  MU_COMPARE_FIELD(filter.lat_velocity_drift);
+  MU_COMPARE_FIELD(status.max_mean_nis);
+  MU_COMPARE_FIELD(status.nis_window_time);
   MU_COMPARE_FIELD(filter.accel_noise);
   MU_COMPARE_FIELD(filter.yaw_accel_noise);
   MU_COMPARE_FIELD(filter.wheel_force_noise);
@@ -132,8 +139,7 @@ est::Calibration<Scalar> every_field_changed() {
   c.vehicle.rolling_radius = S(0.3175);
   c.vehicle.wheel_inertia = S(1.2);
   c.vehicle.steering_ratio = S(15.5);
-  c.vehicle.cornering_stiffness_front = S(110000);
-  c.vehicle.cornering_stiffness_rear = S(300000) / S(3.1);
+  c.vehicle.rolling_resistance = S(0.1) / S(7);
   c.vehicle.min_wheel_load = S(75);
   c.vehicle.use_roll_stiffness_split = true;
   c.vehicle.roll_stiffness_front_share = S(0.55);
@@ -174,6 +180,14 @@ est::Calibration<Scalar> every_field_changed() {
   c.filter.variance_min = S(2e-6);
   c.filter.variance_max = S(0.3);
   c.filter.unexcited_variance_bound = S(0.06);
+  c.filter.coefficient_deviation_sd = S(0.2) / S(3);
+  c.filter.coefficient_deviation_noise = S(2e-7) / S(3);
+  c.filter.long_velocity_error_sd = S(0.5) / S(3);
+  c.filter.lat_velocity_error_sd = S(0.4) / S(3);
+  c.filter.long_velocity_drift = S(0.1) / S(3);
+  c.filter.lat_velocity_drift = S(0.2) / S(3);
+  c.status.max_mean_nis = S(7) / S(3);
+  c.status.nis_window_time = S(2) / S(3);
   c.filter.accel_noise = S(0.2);
   c.filter.yaw_accel_noise = S(0.6);
   c.filter.wheel_force_noise = S(200);

@@ -62,7 +62,7 @@ TEST(calibration, DefaultFileNamesEveryValueWithItsUnit) {
   EXPECT_EQ(file["vehicle"]["mass"], physical(1412.0, "kg"));
   EXPECT_EQ(file["vehicle"]["yaw_inertia"], physical(1536.7, "kg m^2"));
   EXPECT_EQ(file["vehicle"]["cg_to_front_axle"], physical(1.015, "m"));
-  EXPECT_EQ(file["vehicle"]["cornering_stiffness_front"], physical(121000.0, "N/rad"));
+  EXPECT_EQ(file["vehicle"]["rolling_resistance"], 0.012);
   EXPECT_EQ(file["vehicle"]["steering_ratio"], 16.0);
   EXPECT_EQ(file["vehicle"]["use_roll_stiffness_split"], false);
   EXPECT_EQ(file["motion"]["accel_offset_gain"], physical(0.25, "1/s^2"));
@@ -72,7 +72,7 @@ TEST(calibration, DefaultFileNamesEveryValueWithItsUnit) {
   EXPECT_EQ(file["roads"]["typical"], nlohmann::ordered_json::parse(
                                           R"(["dry_asphalt", "dry_concrete", "wet_asphalt", "wet_cobblestone",
                                               "snow", "ice"])"));
-  EXPECT_EQ(file["fusion"]["mode"], "peak_area_at_slip_angle");
+  EXPECT_EQ(file["fusion"]["mode"], "information_weighted");
   EXPECT_EQ(file["fusion"]["wheel_combination"], "load_weighted");
   EXPECT_EQ(file["filter"]["yaw_accel_cutoff"], physical(10.0, "Hz"));
   EXPECT_EQ(file["filter"]["reset_min_interval_steps"], 100);

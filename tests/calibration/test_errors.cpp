@@ -206,8 +206,9 @@ TEST(calibration, UnknownEnumNamesAreRefused) {
                   R"(unknown value "mf96"; expected one of "pacejka2006", "mf87")");
   expect_contains(expect_refused(with_format(R"("tyre": {"normaliser": "own_peak"})"), "tyre.normaliser"),
                   R"("mf_own_peak", "adjacent_road_peak")");
-  expect_contains(expect_refused(with_format(R"("fusion": {"mode": "A"})"), "fusion.mode"),
-                  R"("peak_area_at_slip_angle", "slip_weighted", "inverse_variance")");
+  expect_contains(
+      expect_refused(with_format(R"("fusion": {"mode": "A"})"), "fusion.mode"),
+      R"("information_weighted", "peak_area_at_slip_angle", "slip_weighted", "inverse_variance")");
   expect_contains(expect_refused(with_format(R"("fusion": {"wheel_combination": "Load_Weighted"})"),
                                  "fusion.wheel_combination"),
                   R"("load_weighted", "mean")");

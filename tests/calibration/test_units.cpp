@@ -27,7 +27,6 @@ const char* const kAlternativeUnits = R"(
   "vehicle": {
     "track_front": {"value": 1550, "unit": "mm"},
     "cg_height": {"value": 540, "unit": "mm"},
-    "cornering_stiffness_front": {"value": 2000, "unit": "N/deg"},
     "min_wheel_load": {"value": 0.05, "unit": "kN"},
     "slip_speed_floor": {"value": 3.6, "unit": "km/h"}
   },
@@ -54,7 +53,6 @@ TEST(calibration, AlternativeUnitsConvertToClosedFormsDouble) {
   const Calibration<double> c = parse_members<double>(kAlternativeUnits);
   EXPECT_DOUBLE_EQ(c.vehicle.track_front, 1.55);
   EXPECT_DOUBLE_EQ(c.vehicle.cg_height, 0.54);
-  EXPECT_DOUBLE_EQ(c.vehicle.cornering_stiffness_front, 2000.0 * 180.0 / kPi);
   EXPECT_DOUBLE_EQ(c.vehicle.min_wheel_load, 50.0);
   EXPECT_DOUBLE_EQ(c.vehicle.slip_speed_floor, 1.0);
   EXPECT_DOUBLE_EQ(c.motion.max_front_steer_angle, kPi / 6.0);
@@ -73,7 +71,6 @@ TEST(calibration, AlternativeUnitsConvertToClosedFormsDouble) {
 TEST(calibration, AlternativeUnitsConvertToClosedFormsFloat) {
   const Calibration<float> c = parse_members<float>(kAlternativeUnits);
   EXPECT_FLOAT_EQ(c.vehicle.track_front, 1.55f);
-  EXPECT_FLOAT_EQ(c.vehicle.cornering_stiffness_front, static_cast<float>(2000.0 * 180.0 / kPi));
   EXPECT_FLOAT_EQ(c.vehicle.slip_speed_floor, 1.0f);
   EXPECT_FLOAT_EQ(c.motion.max_front_steer_angle, static_cast<float>(kPi / 6.0));
   EXPECT_FLOAT_EQ(c.limits.max_abs_accel, 19.6133f);

@@ -23,10 +23,12 @@ enum class TyreSet : std::uint8_t {
 
 // How equation (36) turns the per-wheel (mu_x, mu_y) into one mu_peak (method.md section 3).
 enum class FusionMode : std::uint8_t {
-  kPeakAreaAtSlipAngle =
-      0,                 // candidate A (default): reachable peak of the adjacent road at the current alpha
-  kSlipWeighted = 1,     // candidate B: weights s_L^2 / s_res^2 and s_S^2 / s_res^2
-  kInverseVariance = 2,  // candidate C: weighting by the filter's posterior variances
+  kPeakAreaAtSlipAngle = 0,  // candidate A: reachable peak of the adjacent road at the current alpha
+  kSlipWeighted = 1,         // candidate B: weights s_L^2 / s_res^2 and s_S^2 / s_res^2
+  kInverseVariance = 2,      // candidate C: weighting by the filter's posterior variances
+  // Every informed coefficient (both directions, every wheel) is an estimate of the road's peak: their
+  // generalised least-squares mean under the filter's covariance (default, fusion.hpp).
+  kInformationWeighted = 3,
 };
 
 // How the four per-wheel values are combined into the vehicle-level value.
@@ -47,8 +49,19 @@ struct FilterTuning {
   Scalar variance_min = math::lit<Scalar>(1e-6L);  // diag(P) floor [-^2] (lessons.md section 3 row 4)
   Scalar variance_max = math::lit<Scalar>(0.25L);  // diag(P) ceiling [-^2]
   // Variance bound for a state that is not excited, enforced by a zero-innovation pseudo-observation
-  // (lessons.md 2.1 #2): an unobserved coefficient keeps its value and stops growing uncertain here.
+  // (lessons.md 2.1 #2); only the baseline's independent coefficients need it (host_sim/baseline).
   Scalar unexcited_variance_bound = math::lit<Scalar>(0.05L);
+  // Spread of one coefficient about the road's peak [-] (prior), and its random walk per 10 ms step
+  // [-^2] (friction_filter.hpp, tied_coefficients): initial_variance and process_noise are the road's.
+  Scalar coefficient_deviation_sd = math::lit<Scalar>(0.05L);
+  Scalar coefficient_deviation_noise = math::lit<Scalar>(1e-7L);
+  // The errors of the pre-estimated body velocities (friction_filter.hpp): their spread when nothing
+  // observes them (prior and bound) [m/s], and their random walk [m/s per sqrt(s)], which stands for
+  // the integrated a_x and a_y offsets that the pre-estimate has not learned.
+  Scalar long_velocity_error_sd = math::lit<Scalar>(0.15L);
+  Scalar lat_velocity_error_sd = math::lit<Scalar>(0.15L);
+  Scalar long_velocity_drift = math::lit<Scalar>(0.05L);
+  Scalar lat_velocity_drift = math::lit<Scalar>(0.05L);
   Scalar accel_noise = math::lit<Scalar>(0.15L);         // sigma of a_x and a_y, incl. model error [m/s^2]
   Scalar yaw_accel_noise = math::lit<Scalar>(0.5L);      // sigma of the differentiated yaw rate [rad/s^2]
   Scalar wheel_force_noise = math::lit<Scalar>(150.0L);  // sigma of Fx from wheel dynamics [N]
@@ -81,6 +94,11 @@ struct StatusTuning {
   Scalar valid_max_band_width = math::lit<Scalar>(0.12L);
   Scalar min_informed_time = math::lit<Scalar>(0.3L);
   std::uint32_t fault_recovery_steps = 100;  // good steps after a numerical fault before leaving Fault
+  // Consistency: the filter's NIS per degree of freedom, averaged over the recent updates (time
+  // constant nis_window_time), must stay at most max_mean_nis for Valid. A consistent filter averages
+  // 1; a model that does not describe the data (a slip error, another tyre) shows as a larger mean.
+  Scalar max_mean_nis = math::lit<Scalar>(2.0L);
+  Scalar nis_window_time = math::lit<Scalar>(1.0L);  // [s]
 };
 
 // Plausibility limits on the conditioned inputs (lessons.md 2.3): a value outside them, a jump larger
@@ -111,7 +129,7 @@ struct Calibration {
   Scalar lateral_weight_ks = Scalar(1);                    // Kiencke k_S (method.md 1.2) [-]
   Scalar aero_drag_area = math::lit<Scalar>(0.66L);        // C_d A [m^2], removed from a_x before the update
   Scalar air_density = math::lit<Scalar>(1.2L);            // [kg/m^3]
-  FusionMode fusion = FusionMode::kPeakAreaAtSlipAngle;
+  FusionMode fusion = FusionMode::kInformationWeighted;
   WheelCombination wheel_combination = WheelCombination::kLoadWeighted;
   FilterTuning<Scalar> filter{};
   ExcitationTuning<Scalar> excitation{};
@@ -148,7 +166,6 @@ enum class CalibrationError : std::uint8_t {
   kVehicleMass,
   kRollingRadius,
   kSteeringRatio,
-  kCorneringStiffness,
   kLowSpeedMode,
   kLoadTransfer,
   kMotion,
@@ -187,9 +204,6 @@ CalibrationError validate(const Calibration<Scalar>& c) {
   if (!positive(v.steering_ratio)) {
     return CalibrationError::kSteeringRatio;
   }
-  if (!positive(v.cornering_stiffness_front) || !positive(v.cornering_stiffness_rear)) {
-    return CalibrationError::kCorneringStiffness;
-  }
   if (!positive(v.slip_speed_floor) || !positive(v.low_speed_enter_below) ||
       !(v.low_speed_enter_below < v.low_speed_exit_above)) {
     return CalibrationError::kLowSpeedMode;
@@ -210,6 +224,9 @@ CalibrationError validate(const Calibration<Scalar>& c) {
   }
   const FilterTuning<Scalar>& f = c.filter;
   if (!positive(f.process_noise) || !positive(f.accel_noise) || !positive(f.yaw_accel_noise) ||
+      !positive(f.long_velocity_error_sd) || !positive(f.lat_velocity_error_sd) ||
+      !positive(f.long_velocity_drift) || !positive(f.lat_velocity_drift) ||
+      !positive(f.coefficient_deviation_sd) || !positive(f.coefficient_deviation_noise) ||
       !positive(f.wheel_force_noise) || !positive(f.initial_variance) || !positive(f.yaw_accel_cutoff) ||
       !positive(f.wheel_accel_cutoff)) {
     return CalibrationError::kFilterNoise;
@@ -226,7 +243,8 @@ CalibrationError validate(const Calibration<Scalar>& c) {
       !(c.excitation.min_slip_ratio >= Scalar(0)) || !(c.excitation.min_slip_angle >= Scalar(0))) {
     return CalibrationError::kExcitation;
   }
-  if (!positive(c.status.valid_max_band_width) || !(c.status.min_informed_time >= Scalar(0))) {
+  if (!positive(c.status.valid_max_band_width) || !(c.status.min_informed_time >= Scalar(0)) ||
+      !positive(c.status.max_mean_nis) || !positive(c.status.nis_window_time)) {
     return CalibrationError::kStatus;
   }
   if (c.limits.frozen_steps < 1u || !positive(c.limits.max_abs_accel) ||
@@ -252,8 +270,6 @@ inline const char* to_string(CalibrationError error) {
       return "rolling radius must be positive";
     case CalibrationError::kSteeringRatio:
       return "steering ratio must be positive";
-    case CalibrationError::kCorneringStiffness:
-      return "cornering stiffnesses must be positive";
     case CalibrationError::kLowSpeedMode:
       return "low-speed mode: slip speed floor must be positive and enter threshold below exit threshold";
     case CalibrationError::kLoadTransfer:
@@ -271,7 +287,9 @@ inline const char* to_string(CalibrationError error) {
     case CalibrationError::kExcitation:
       return "excitation thresholds: utilisation and speed positive, slip thresholds not negative";
     case CalibrationError::kStatus:
-      return "status: valid band width must be positive and min informed time not negative";
+      return "status: valid band width, mean NIS limit and NIS window must be positive, min informed time "
+             "not "
+             "negative";
     case CalibrationError::kInputLimits:
       return "input limits must be positive and frozen_steps at least 1";
     case CalibrationError::kTimeStep:

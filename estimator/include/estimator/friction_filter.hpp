@@ -1,16 +1,31 @@
 #pragma once
 // The friction filter (method.md 6.1): a UKF over the eight peak coefficients
-// x = [mu_x FL FR RL RR, mu_y FL FR RL RR] with random-walk dynamics. The 3-DOF equations (1)-(3) are
-// "deformed" with F_x,ij = mu_x,ij Fbar_x,ij and F_y,ij = mu_y,ij Fbar_y,ij, where the normalised forces
-// Fbar come from the tyre model at the measured slips and loads. Measurements are a_x, a_y and the yaw
-// acceleration, plus, when PT_WheelTorques is present, each wheel's longitudinal force from its spin
-// dynamics, F_x = (T - J omega') / R_e, which observes mu_x of that wheel directly.
+// x = [mu_x FL FR RL RR, mu_y FL FR RL RR] with random-walk dynamics, augmented with the errors
+// dv_x, dv_y of the pre-estimated body velocities. The 3-DOF equations (1)-(3) are "deformed" with
+// F_x,ij = mu_x,ij Fbar_x,ij and F_y,ij = mu_y,ij Fbar_y,ij, where the normalised forces Fbar come from
+// the tyre model at the measured slips and loads. Measurements are a_x, a_y and the yaw acceleration,
+// plus, when PT_WheelTorques is present, each wheel's longitudinal force from its spin dynamics,
+// F_x = (T - J omega') / R_e, which observes mu_x of that wheel directly.
+//
+// Why the velocity errors are states. In the linear tyre range F ~ mu C kappa, so a v_x error dv moves
+// every slip by about -dv / v and the inferred mu by dv / (kappa v): at 1 % slip and 28 m/s, 0.03 m/s
+// of v_x error is 10 % of mu. The pre-estimate cannot be that good (a driven wheel, rolling resistance,
+// an unlearned a_x offset), so the filter carries dv_x and dv_y, with Fbar linearised in them through
+// the slips (FrictionMeasurement::force_per_long_velocity, ...). Where the data separate them (front
+// and rear axles at different slip per unit force, or different slip angles per unit force) the filter
+// learns both; where they do not (equal slip on every wheel), the coefficient variance stays large and
+// the status says so. The errors stay in the filter as nuisance states; they are not fed back into the
+// pre-estimate, because along an unobservable direction such a feedback loop drifts without bound.
 //
 // Observability: a coefficient is informative only while its tyre is used (|Fbar| / Fz large enough).
-// The update runs only when at least one state is excited; every state that is not excited is held by
-// a zero-innovation pseudo-observation so its variance stays bounded without clipping
-// (lessons.md 2.1 #2). A run of gate rejections means the road changed: the covariance is inflated
-// back to its initial size (counted, rate-limited by the UKF), so the filter re-converges.
+// The update runs only when at least one coefficient is excited; every coefficient that is not
+// excited is a Schmidt consider parameter of that update (its uncertainty enters S, its value and
+// variance do not move, only its correlations). The coefficients are tied as one road's peak (see
+// tied_coefficients), so an unexcited one follows what the excited ones say about the road, with
+// its own deviation on top; the variance ceiling bounds what a long drive without excitation
+// accumulates. A run of gate rejections means the road
+// changed: the covariance is inflated back to its initial size (counted, rate-limited by the UKF), so
+// the filter re-converges.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -37,11 +52,18 @@ struct FrictionMeasurement {
   bool yaw_accel_valid = false;
   Scalar front_steer_angle = Scalar(0);             // road-wheel angle [rad]
   PerWheel<TyreForces<Scalar>> normalised_force{};  // Fbar per wheel [N]
-  PerWheel<Scalar> normal_force{};                  // Fz [N]
-  PerWheel<Measured<Scalar>> wheel_long_force{};    // from wheel dynamics, optional [N]
-  PerWheel<Scalar> slip_ratio{};                    // kappa, for the excitation test [-]
-  PerWheel<Scalar> slip_angle{};                    // alpha, for the excitation test [rad]
-  PerWheel<bool> slips_usable{};                    // slip ratio and slip angle both valid
+  // dFbar / dv_x and dFbar / dv_y per wheel [N s/m]: how Fbar moves with an error of the pre-estimated
+  // body velocities, through the wheel's slip ratio and slip angle.
+  PerWheel<TyreForces<Scalar>> force_per_long_velocity{};
+  PerWheel<TyreForces<Scalar>> force_per_lat_velocity{};
+  PerWheel<Scalar> normal_force{};  // Fz [N]
+  // Rolling resistance of each wheel, f_r Fz against the direction of travel [N]: part of the net
+  // longitudinal contact force that does not come from slip, so it is not scaled by mu.
+  PerWheel<Scalar> rolling_resistance{};
+  PerWheel<Measured<Scalar>> wheel_long_force{};  // from wheel dynamics, optional [N]
+  PerWheel<Scalar> slip_ratio{};                  // kappa, for the excitation test [-]
+  PerWheel<Scalar> slip_angle{};                  // alpha, for the excitation test [rad]
+  PerWheel<bool> slips_usable{};                  // slip ratio and slip angle both valid
 };
 
 template <typename Scalar>
@@ -50,6 +72,7 @@ struct FrictionStepResult {
   bool gated = false;       // it was rejected by the innovation gate
   bool reinflated = false;  // sustained rejection: covariance inflated to re-converge
   Scalar nis = Scalar(0);
+  Scalar nis_dof = Scalar(0);  // active measurement rows of the update (its chi-square degrees of freedom)
   PerWheel<bool> excited_x{};
   PerWheel<bool> excited_y{};
   UkfStatus status;
@@ -58,7 +81,8 @@ struct FrictionStepResult {
 template <typename Scalar>
 class FrictionFilter {
  public:
-  using Filter = Ukf<Scalar, kFrictionStates, kFrictionMeasurements>;
+  using Filter = Ukf<Scalar, kFilterStates, kFrictionMeasurements>;
+  using FilterState = typename Filter::StateVector;
   using MeasurementVector = typename Filter::MeasurementVector;
   using MeasurementMatrix = typename Filter::MeasurementMatrix;
   using Mask = typename Filter::MeasurementMask;
@@ -68,17 +92,19 @@ class FrictionFilter {
         tuning_(calibration.filter),
         excitation_(calibration.excitation),
         nominal_dt_(calibration.nominal_dt) {
-    filter_.configure(filter_config());
-    reset();
+    // validate(calibration) guarantees a valid configuration and a positive definite prior.
+    static_cast<void>(filter_.configure(filter_config()) && reset());
   }
 
-  // Back to the prior: every coefficient at initial_mu, nothing informed.
-  void reset() {
-    filter_.initialise(FrictionState<Scalar>::Constant(tuning_.initial_mu),
-                       FrictionCovariance<Scalar>::Identity() * tuning_.initial_variance);
+  // Back to the prior: every coefficient at initial_mu, no velocity error, nothing informed.
+  [[nodiscard]] bool reset() {
+    FilterState x0 = FilterState::Constant(tuning_.initial_mu);
+    x0(kLongVelocityErrorIndex) = Scalar(0);
+    x0(kLatVelocityErrorIndex) = Scalar(0);
     informed_x_.fill(false);
     informed_y_.fill(false);
     informed_time_ = Scalar(0);
+    return filter_.initialise(x0, prior_covariance());
   }
 
   FrictionStepResult<Scalar> step(const FrictionMeasurement<Scalar>& m, Scalar dt) {
@@ -90,12 +116,16 @@ class FrictionFilter {
       update(m, result);
       informed_time_ += dt;
     }
-    hold_unexcited(result);
     return result;
   }
 
-  const FrictionState<Scalar>& state() const { return filter_.state(); }
-  const FrictionCovariance<Scalar>& covariance() const { return filter_.covariance(); }
+  // The eight peak coefficients and their covariance (the velocity errors are internal).
+  FrictionState<Scalar> state() const { return filter_.state().template head<kFrictionStates>(); }
+  FrictionCovariance<Scalar> covariance() const {
+    return filter_.covariance().template topLeftCorner<kFrictionStates, kFrictionStates>();
+  }
+  bool informed_x(std::size_t wheel) const { return informed_x_[wheel]; }
+  bool informed_y(std::size_t wheel) const { return informed_y_[wheel]; }
   const UkfCounters& counters() const { return filter_.counters(); }
   const Filter& ukf() const { return filter_; }  // innovation, S and NIS of the last update
   std::uint32_t reinflations() const { return reinflations_; }
@@ -111,19 +141,25 @@ class FrictionFilter {
   Scalar informed_time() const { return informed_time_; }
 
   // The measurement model h(x) for one sigma point, public so tests can build consistent data with it.
-  static MeasurementVector predict(const VehicleParams<Scalar>& vehicle, const FrictionState<Scalar>& x,
+  static MeasurementVector predict(const VehicleParams<Scalar>& vehicle, const FilterState& x,
                                    const FrictionMeasurement<Scalar>& m) {
     return predict(WheelForceMap<Scalar>(vehicle, m.front_steer_angle), x, m);
   }
 
   // The same with the step's force-to-body map built once (it holds the steering rotations).
-  static MeasurementVector predict(const WheelForceMap<Scalar>& forces_to_body,
-                                   const FrictionState<Scalar>& x, const FrictionMeasurement<Scalar>& m) {
+  static MeasurementVector predict(const WheelForceMap<Scalar>& forces_to_body, const FilterState& x,
+                                   const FrictionMeasurement<Scalar>& m) {
+    const Scalar dv_x = x(kLongVelocityErrorIndex);
+    const Scalar dv_y = x(kLatVelocityErrorIndex);
     PerWheel<Scalar> force_x{};
     PerWheel<Scalar> force_y{};
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
-      force_x[wheel] = x(mu_x_index(wheel)) * m.normalised_force[wheel].fx;
-      force_y[wheel] = x(mu_y_index(wheel)) * m.normalised_force[wheel].fy;
+      const TyreForces<Scalar>& per_dv_x = m.force_per_long_velocity[wheel];
+      const TyreForces<Scalar>& per_dv_y = m.force_per_lat_velocity[wheel];
+      const Scalar fbar_x = m.normalised_force[wheel].fx + per_dv_x.fx * dv_x + per_dv_y.fx * dv_y;
+      const Scalar fbar_y = m.normalised_force[wheel].fy + per_dv_x.fy * dv_x + per_dv_y.fy * dv_y;
+      force_x[wheel] = x(mu_x_index(wheel)) * fbar_x + m.rolling_resistance[wheel];
+      force_y[wheel] = x(mu_y_index(wheel)) * fbar_y;
     }
     const BodyAcceleration<Scalar> body = forces_to_body.apply(force_x, force_y);
     MeasurementVector z;
@@ -146,14 +182,62 @@ class FrictionFilter {
     config.state_max.setConstant(tuning_.state_max);
     config.variance_min.setConstant(tuning_.variance_min);
     config.variance_max.setConstant(tuning_.variance_max);
+    // A velocity error is signed, and never allowed beyond what its prior says is plausible.
+    config.state_min(kLongVelocityErrorIndex) = -kVelocityErrorBox * tuning_.long_velocity_error_sd;
+    config.state_max(kLongVelocityErrorIndex) = kVelocityErrorBox * tuning_.long_velocity_error_sd;
+    config.state_min(kLatVelocityErrorIndex) = -kVelocityErrorBox * tuning_.lat_velocity_error_sd;
+    config.state_max(kLatVelocityErrorIndex) = kVelocityErrorBox * tuning_.lat_velocity_error_sd;
+    config.variance_min(kLongVelocityErrorIndex) = Scalar(0);
+    config.variance_min(kLatVelocityErrorIndex) = Scalar(0);
+    // The pre-estimate is never worse than the velocity errors' prior says.
+    config.variance_max(kLongVelocityErrorIndex) = velocity_error_variance(kLongVelocityErrorIndex);
+    config.variance_max(kLatVelocityErrorIndex) = velocity_error_variance(kLatVelocityErrorIndex);
     config.reset_min_interval_steps = tuning_.reset_min_interval_steps;
     return config;
   }
 
-  FrictionCovariance<Scalar> process_noise(Scalar dt) const {
-    // Q is specified per nominal step; a longer step accumulates proportionally more drift.
+  // A velocity error of more than this many prior standard deviations is not an error of the
+  // pre-estimate but a fault elsewhere (the box keeps one bad update from corrupting the slips).
+  static constexpr Scalar kVelocityErrorBox = Scalar(4);
+
+  // The eight coefficients are the one road's peak seen through eight tyres: each is the road's peak
+  // plus a small deviation of its own (split mu, a tyre that differs). Their prior and their drift are
+  // built that way, road variance v_r and deviation variance v_d: P = v_r 1 1^T + v_d I. Independent
+  // coefficients would let every wheel absorb a slip error into its own mu, so the velocity errors
+  // would not be observable; tied ones make the axles' different slip per unit force carry it.
+  typename Filter::StateMatrix tied_coefficients(Scalar road_variance, Scalar deviation_variance) const {
+    typename Filter::StateMatrix P = Filter::StateMatrix::Zero();
+    P.template topLeftCorner<kFrictionStates, kFrictionStates>().setConstant(road_variance);
+    P.template topLeftCorner<kFrictionStates, kFrictionStates>().diagonal().array() += deviation_variance;
+    return P;
+  }
+
+  Scalar velocity_error_variance(int index) const {
+    const Scalar sd =
+        index == kLongVelocityErrorIndex ? tuning_.long_velocity_error_sd : tuning_.lat_velocity_error_sd;
+    return sd * sd;
+  }
+
+  typename Filter::StateMatrix prior_covariance() const {
+    typename Filter::StateMatrix P = tied_coefficients(
+        tuning_.initial_variance, tuning_.coefficient_deviation_sd * tuning_.coefficient_deviation_sd);
+    P(kLongVelocityErrorIndex, kLongVelocityErrorIndex) = velocity_error_variance(kLongVelocityErrorIndex);
+    P(kLatVelocityErrorIndex, kLatVelocityErrorIndex) = velocity_error_variance(kLatVelocityErrorIndex);
+    return P;
+  }
+
+  typename Filter::StateMatrix process_noise(Scalar dt) const {
+    // Q of the coefficients is specified per nominal step, that of the velocity errors per second; a
+    // longer step accumulates proportionally more drift.
     const Scalar steps = math::clamp(dt / nominal_dt_, Scalar(0), Scalar(10));
-    return FrictionCovariance<Scalar>::Identity() * (tuning_.process_noise * steps);
+    const Scalar seconds = steps * nominal_dt_;
+    typename Filter::StateMatrix Q =
+        tied_coefficients(tuning_.process_noise * steps, tuning_.coefficient_deviation_noise * steps);
+    Q(kLongVelocityErrorIndex, kLongVelocityErrorIndex) =
+        tuning_.long_velocity_drift * tuning_.long_velocity_drift * seconds;
+    Q(kLatVelocityErrorIndex, kLatVelocityErrorIndex) =
+        tuning_.lat_velocity_drift * tuning_.lat_velocity_drift * seconds;
+    return Q;
   }
 
   void mark_excitation(const FrictionMeasurement<Scalar>& m, FrictionStepResult<Scalar>& result) const {
@@ -193,33 +277,21 @@ class FrictionFilter {
       active(row) = m.wheel_long_force[wheel].valid;
       z(row) = active(row) ? m.wheel_long_force[wheel].value : Scalar(0);
     }
-    // A state that is not excited enters h as the constant it is now, so h does not depend on it: its
-    // rows of Pxz and of the gain are exactly zero and the update cannot move it through correlations
-    // (a Schmidt "consider" update, PX4-ECL #259: inhibited states keep their rows untouched).
-    const FrictionState<Scalar> held = filter_.state();
-    PerWheel<bool> frozen_x{};
-    PerWheel<bool> frozen_y{};
+    // A coefficient that is not excited is a consider parameter of this update (see the header); the
+    // velocity errors are always estimated.
+    typename Filter::StateMask consider = Filter::StateMask::Constant(false);
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
-      frozen_x[wheel] = !result.excited_x[wheel];
-      frozen_y[wheel] = !result.excited_y[wheel];
+      consider(mu_x_index(wheel)) = !result.excited_x[wheel];
+      consider(mu_y_index(wheel)) = !result.excited_y[wheel];
     }
     const WheelForceMap<Scalar> forces_to_body(vehicle_, m.front_steer_angle);
-    const auto h = [&](const FrictionState<Scalar>& sigma_point) {
-      FrictionState<Scalar> x = sigma_point;
-      for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
-        if (frozen_x[wheel]) {
-          x(mu_x_index(wheel)) = held(mu_x_index(wheel));
-        }
-        if (frozen_y[wheel]) {
-          x(mu_y_index(wheel)) = held(mu_y_index(wheel));
-        }
-      }
-      return predict(forces_to_body, x, m);
-    };
-    const UkfUpdateResult<Scalar> outcome = filter_.update(z, h, measurement_noise(), Gate::kApply, active);
+    const auto h = [&](const FilterState& x) { return predict(forces_to_body, x, m); };
+    const UkfUpdateResult<Scalar> outcome =
+        filter_.update(z, h, measurement_noise(), Gate::kApply, active, consider);
     result.status.merge(outcome.status);
     result.updated = outcome.applied;
     result.nis = outcome.nis;
+    result.nis_dof = static_cast<Scalar>(active.count());
     result.gated = outcome.status.has(UkfFlag::kGateRejected);
     if (outcome.status.has(UkfFlag::kSustainedRejection)) {
       reinflate();
@@ -250,22 +322,12 @@ class FrictionFilter {
   // (keeping their values) so the next measurements can move them.
   void reinflate() {
     // Adding a non-negative diagonal keeps P positive definite; it stops at the variance ceiling.
-    FrictionCovariance<Scalar> P = filter_.covariance();
+    typename Filter::StateMatrix P = filter_.covariance();
     for (int i = 0; i < kFrictionStates; ++i) {
       P(i, i) += math::clamp(tuning_.variance_max - P(i, i), Scalar(0), tuning_.initial_variance);
     }
     filter_.set_covariance(P);
     ++reinflations_;
-  }
-
-  void hold_unexcited(const FrictionStepResult<Scalar>& result) {
-    MU_PROFILE_SCOPE(kHold);
-    typename Filter::StateMask hold = Filter::StateMask::Constant(false);
-    for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
-      hold(mu_x_index(wheel)) = !result.excited_x[wheel];
-      hold(mu_y_index(wheel)) = !result.excited_y[wheel];
-    }
-    filter_.hold_states(hold, tuning_.unexcited_variance_bound);
   }
 
   VehicleParams<Scalar> vehicle_;

@@ -3,6 +3,7 @@
 // mu_peak with its uncertainty (method.md section 3). The fused value is a smooth function of the eight
 // filter states, so its variance is g^T P g with g the gradient; the 5 %/95 % bounds follow from it.
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cstddef>
 
@@ -28,7 +29,9 @@ struct WheelFusionInput {
   Scalar kiencke_long = Scalar(0);  // s_L [-]
   Scalar kiencke_lat = Scalar(0);   // s_S [-]
   Scalar normal_force = Scalar(0);  // Fz [N]
-  bool informed = false;            // at least one of its states has been excited since the last reset
+  bool informed_x = false;          // its mu_x has been excited since the last reset
+  bool informed_y = false;          // its mu_y has been excited since the last reset
+  bool informed() const { return informed_x || informed_y; }
 };
 
 template <typename Scalar>
@@ -111,6 +114,59 @@ template <typename Scalar>
 constexpr Scalar kNormalQuantile95 = static_cast<Scalar>(1.6448536269514722L);
 
 template <typename Scalar>
+void set_bounds(FusedEstimate<Scalar>& fused) {
+  fused.mu_lower = math::max(fused.mu_peak - kNormalQuantile95<Scalar> * fused.sigma, Scalar(0));
+  fused.mu_upper = fused.mu_peak + kNormalQuantile95<Scalar> * fused.sigma;
+}
+
+// The information-weighted road peak. With the normaliser dividing each direction by its own peak, every
+// coefficient estimates the same road peak, so the best linear unbiased estimate from the informed
+// ones is the generalised least-squares mean mu = 1^T P^-1 x / 1^T P^-1 1 with variance 1 / 1^T P^-1 1.
+// It weights each coefficient by what the data told the filter about it, correlations included (left
+// and right coefficients of an axle are individually poor but their sum is well known). When the
+// informed coefficients disagree more than P allows (split mu, a model error), the variance is
+// scaled by the Birge ratio chi^2 / (k - 1), so the bounds cover the spread instead of ignoring it.
+// Returns false (nothing informed, or P not positive definite on the informed set).
+template <typename Scalar>
+bool information_weighted_peak(const FrictionState<Scalar>& x, const FrictionCovariance<Scalar>& P,
+                               const Eigen::Matrix<bool, kFrictionStates, 1>& informed, Scalar& mu,
+                               Scalar& sigma) {
+  FrictionCovariance<Scalar> P_informed = FrictionCovariance<Scalar>::Identity();
+  FrictionState<Scalar> ones = FrictionState<Scalar>::Zero();
+  for (int i = 0; i < kFrictionStates; ++i) {
+    if (!informed(i)) {
+      continue;
+    }
+    ones(i) = Scalar(1);
+    for (int j = 0; j < kFrictionStates; ++j) {
+      if (informed(j)) {
+        P_informed(i, j) = P(i, j);
+      }
+    }
+  }
+  const int count = static_cast<int>(informed.count());
+  const Eigen::LLT<FrictionCovariance<Scalar>> factor(P_informed);
+  if (count == 0 || factor.info() != Eigen::Success) {
+    return false;
+  }
+  FrictionState<Scalar> weights = ones;
+  factor.solveInPlace(weights);
+  const Scalar information = weights.sum();
+  if (!(information > Scalar(0))) {
+    return false;
+  }
+  mu = weights.dot(x) / information;
+  FrictionState<Scalar> residual = (x - FrictionState<Scalar>::Constant(mu)).cwiseProduct(ones);
+  FrictionState<Scalar> whitened = residual;
+  factor.solveInPlace(whitened);
+  const Scalar chi_square = residual.dot(whitened);
+  const Scalar birge =
+      count > 1 ? math::max(chi_square / static_cast<Scalar>(count - 1), Scalar(1)) : Scalar(1);
+  sigma = math::sqrt(birge / information);
+  return math::is_finite(mu) && math::is_finite(sigma);
+}
+
+template <typename Scalar>
 FusedEstimate<Scalar> fuse(FusionMode mode, WheelCombination combination, const TypicalRoad<Scalar>& adjacent,
                            const FrictionState<Scalar>& x, const FrictionCovariance<Scalar>& P,
                            const PerWheel<WheelFusionInput<Scalar>>& wheels) {
@@ -131,10 +187,11 @@ FusedEstimate<Scalar> fuse(FusionMode mode, WheelCombination combination, const 
                                     P(mu_y_index(wheel), mu_y_index(wheel)), in);
         break;
       case FusionMode::kPeakAreaAtSlipAngle:
+      case FusionMode::kInformationWeighted:  // the per-wheel reference signals are candidate A's
         out = fuse_peak_area(adjacent, mu_x, mu_y, in);
         break;
     }
-    if (!in.informed) {
+    if (!in.informed()) {
       continue;
     }
     const Scalar weight = combination == WheelCombination::kLoadWeighted ? in.normal_force : Scalar(1);
@@ -153,10 +210,19 @@ FusedEstimate<Scalar> fuse(FusionMode mode, WheelCombination combination, const 
   fused.mu_x_opt /= weight_sum;
   fused.mu_y_opt /= weight_sum;
   gradient /= weight_sum;
+  if (mode == FusionMode::kInformationWeighted) {
+    Eigen::Matrix<bool, kFrictionStates, 1> informed;
+    for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
+      informed(mu_x_index(wheel)) = wheels[wheel].informed_x;
+      informed(mu_y_index(wheel)) = wheels[wheel].informed_y;
+    }
+    fused.available = information_weighted_peak(x, P, informed, fused.mu_peak, fused.sigma);
+    set_bounds(fused);
+    return fused;
+  }
   const Scalar variance = (gradient.transpose() * P * gradient)(0, 0);
   fused.sigma = math::sqrt(math::max(variance, Scalar(0)));
-  fused.mu_lower = math::max(fused.mu_peak - kNormalQuantile95<Scalar> * fused.sigma, Scalar(0));
-  fused.mu_upper = fused.mu_peak + kNormalQuantile95<Scalar> * fused.sigma;
+  set_bounds(fused);
   return fused;
 }
 

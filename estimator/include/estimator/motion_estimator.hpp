@@ -179,8 +179,10 @@ Scalar select_reference(const SortedSpeeds<Scalar>& speeds, LongForce force) {
 template <typename Scalar>
 class MotionEstimator {
  public:
-  MotionEstimator(const VehicleParams<Scalar>& vehicle, const MotionEstimatorParams<Scalar>& tuning)
-      : vehicle_(vehicle), tuning_(tuning) {}
+  // rear_cornering_stiffness: of the rear axle [N/rad], > 0, for the v_y steady state.
+  MotionEstimator(const VehicleParams<Scalar>& vehicle, const MotionEstimatorParams<Scalar>& tuning,
+                  Scalar rear_cornering_stiffness)
+      : vehicle_(vehicle), tuning_(tuning), rear_cornering_stiffness_(rear_cornering_stiffness) {}
 
   const MotionEstimate<Scalar>& update(const MotionInputs<Scalar>& inputs) {
     if (!motion_inputs_finite(inputs)) {
@@ -332,7 +334,8 @@ class MotionEstimator {
     }
     const Scalar yaw_rate = inputs.yaw_rate.value;
     const Scalar lat_accel = inputs.lat_accel.value;
-    const Scalar steady_state = steady_state_lateral_velocity(vehicle_, long_velocity_, yaw_rate, lat_accel);
+    const Scalar steady_state = steady_state_lateral_velocity(vehicle_, long_velocity_, yaw_rate, lat_accel,
+                                                              rear_cornering_stiffness_);
     const Scalar leak = math::min(dt / tuning_.lateral_leak_time, Scalar(1));
     lat_velocity_ += (lat_accel - long_velocity_ * yaw_rate) * dt;
     lat_velocity_ += leak * (steady_state - lat_velocity_);
@@ -347,6 +350,7 @@ class MotionEstimator {
 
   VehicleParams<Scalar> vehicle_;
   MotionEstimatorParams<Scalar> tuning_;
+  Scalar rear_cornering_stiffness_;
   MotionEstimate<Scalar> estimate_;
   Scalar long_velocity_ = Scalar(0);
   Scalar lat_velocity_ = Scalar(0);

@@ -13,7 +13,9 @@
 //   Init       no step with all required inputs since power-up.
 //   NotExcited no coefficient has been excited since power-up or the last reset: no estimate.
 //   Converging an estimate exists but its 5..95 % band is wider than valid_max_band_width, or it has
-//              been excited for less than min_informed_time in total.
+//              been excited for less than min_informed_time in total, or the recent innovations are
+//              inconsistent with the model (mean NIS per dof above max_mean_nis), or a coefficient sits
+//              on the filter's state box.
 //   Valid      otherwise.
 
 #include <cstdint>
@@ -82,14 +84,14 @@ class MuEstimator {
         roads_(typical_roads(calibration)),
         tyre_(calibration.tyre),
         guard_(calibration.limits),
-        motion_(calibration.vehicle, calibration.motion),
+        motion_(calibration.vehicle, calibration.motion, rear_axle_cornering_stiffness(calibration, tyre_)),
         kinematics_(calibration.vehicle),
         friction_(calibration),
         adjacent_(roads_, calibration.adjacent_road_margin) {}
 
   // Forget everything learned about the road (user-triggered re-learn, or after a fault).
   void reset() {
-    friction_.reset();
+    static_cast<void>(friction_.reset());  // validate(calibration) guarantees a usable prior
     adjacent_.reset();
   }
 
@@ -130,6 +132,7 @@ class MuEstimator {
       learned = friction_.step(measurement, dt);
       output_.excitation = excitation(measurement);
       output_.nis = learned.nis;
+      note_consistency(learned, dt);
     } else {
       output_.excitation = Scalar(0);
       for (FilteredDerivative& wheel : wheel_accel_) {
@@ -199,6 +202,30 @@ class MuEstimator {
     return motion;
   }
 
+  // The rear axle's cornering stiffness [N/rad] of the calibrated tyre set at the static rear loads, on
+  // the tyre's own reference surface. Scaling it by the current mu estimate, as equal ratio would
+  // suggest, closes a loop (lower mu -> lower stiffness -> larger rear slip angle -> lower mu) with no
+  // information in it; the lateral velocity error state of the friction filter absorbs the difference
+  // on another road where the axles' balance observes it.
+  static Scalar rear_axle_cornering_stiffness(const Calibration<Scalar>& calibration,
+                                              const SelectedTyre<Scalar>& tyre) {
+    const WheelLoads<Scalar> loads = wheel_loads(calibration.vehicle, Scalar(0), Scalar(0));
+    const Scalar fz = loads.normal_force[kRearLeft];
+    const Scalar slope =
+        (tyre.forces(Scalar(0), kSlipProbe<Scalar>, fz).fy - tyre.forces(Scalar(0), Scalar(0), fz).fy) /
+        kSlipProbe<Scalar>;
+    return math::max(Scalar(2) * slope, kMinCorneringStiffness<Scalar>);
+  }
+
+  // Slip steps of the finite differences of the tyre model [-], [rad]: well inside its linear range,
+  // far above float32 resolution of the forces.
+  template <typename S>
+  static constexpr S kSlipProbe = static_cast<S>(1e-3L);
+  // A floor for the rear axle cornering stiffness [N/rad] (ice, few hundred N/deg), so the steady
+  // state never divides by zero.
+  template <typename S>
+  static constexpr S kMinCorneringStiffness = static_cast<S>(1000.0L);
+
   void forget_derivatives() {
     yaw_accel_.forget();
     for (FilteredDerivative& wheel : wheel_accel_) {
@@ -212,7 +239,8 @@ class MuEstimator {
   void forget_stale_motion() {
     const Scalar gap = static_cast<Scalar>(++unusable_steps_) * calibration_.nominal_dt;
     if (gap > calibration_.motion.dead_reckoning_max_time) {
-      motion_ = MotionEstimator<Scalar>(calibration_.vehicle, calibration_.motion);
+      motion_ = MotionEstimator<Scalar>(calibration_.vehicle, calibration_.motion,
+                                        rear_axle_cornering_stiffness(calibration_, tyre_));
     }
   }
 
@@ -244,13 +272,41 @@ class MuEstimator {
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
       const bool usable = slips.slip_ratio_valid[wheel] && slips.slip_angle_valid[wheel];
       m.slips_usable[wheel] = usable;
-      m.normalised_force[wheel] =
-          usable ? normalised_forces(tyre_, slips.slip_ratio[wheel], slips.slip_angle[wheel],
-                                     loads.normal_force[wheel], calibration_.normaliser, reference_peak)
-                 : TyreForces<Scalar>{Scalar(0), Scalar(0)};
+      m.rolling_resistance[wheel] =
+          -math::sign(speed) * vehicle.rolling_resistance * loads.normal_force[wheel];
       m.wheel_long_force[wheel] = wheel_force(in, wheel, dt, usable);
+      if (usable) {
+        linearise_tyre(slips, loads, reference_peak, wheel, m);
+      }
     }
     return m;
+  }
+
+  // Fbar at the measured slips, and its first-order change with the errors of v_x and v_y: the tyre's
+  // slopes in kappa and alpha (forward differences) times the slips' sensitivities to the velocities.
+  void linearise_tyre(const WheelSlips<Scalar>& slips, const WheelLoads<Scalar>& loads, Scalar reference_peak,
+                      std::size_t wheel, FrictionMeasurement<Scalar>& m) const {
+    const Scalar kappa = slips.slip_ratio[wheel];
+    const Scalar alpha = slips.slip_angle[wheel];
+    const Scalar fz = loads.normal_force[wheel];
+    const auto fbar = [&](Scalar k, Scalar a) {
+      return normalised_forces(tyre_, k, a, fz, calibration_.normaliser, reference_peak);
+    };
+    const TyreForces<Scalar> at = fbar(kappa, alpha);
+    const TyreForces<Scalar> kappa_step = fbar(kappa + kSlipProbe<Scalar>, alpha);
+    const TyreForces<Scalar> alpha_step = fbar(kappa, alpha + kSlipProbe<Scalar>);
+    const TyreForces<Scalar> per_kappa{(kappa_step.fx - at.fx) / kSlipProbe<Scalar>,
+                                       (kappa_step.fy - at.fy) / kSlipProbe<Scalar>};
+    const TyreForces<Scalar> per_alpha{(alpha_step.fx - at.fx) / kSlipProbe<Scalar>,
+                                       (alpha_step.fy - at.fy) / kSlipProbe<Scalar>};
+    const SlipSensitivity<Scalar>& d = slips.sensitivity[wheel];
+    m.normalised_force[wheel] = at;
+    m.force_per_long_velocity[wheel] = {
+        per_kappa.fx * d.kappa_per_long_velocity + per_alpha.fx * d.alpha_per_long_velocity,
+        per_kappa.fy * d.kappa_per_long_velocity + per_alpha.fy * d.alpha_per_long_velocity};
+    m.force_per_lat_velocity[wheel] = {
+        per_kappa.fx * d.kappa_per_lat_velocity + per_alpha.fx * d.alpha_per_lat_velocity,
+        per_kappa.fy * d.kappa_per_lat_velocity + per_alpha.fy * d.alpha_per_lat_velocity};
   }
 
   // F_x = (T - J omega') / R_e from the wheel's spin equation, when PT_WheelTorques is present.
@@ -293,6 +349,23 @@ class MuEstimator {
     return longitudinal ? EstimateSource::kLongitudinal : EstimateSource::kLateral;
   }
 
+  // Exponential average of NIS / dof over the steps with an update attempt (gate rejections included:
+  // they are the strongest evidence of an inconsistent model).
+  void note_consistency(const FrictionStepResult<Scalar>& learned, Scalar dt) {
+    if (!(learned.nis_dof > Scalar(0)) || !math::is_finite(learned.nis)) {
+      return;
+    }
+    const Scalar blend = math::min(dt / calibration_.status.nis_window_time, Scalar(1));
+    mean_nis_ += blend * (learned.nis / learned.nis_dof - mean_nis_);
+  }
+
+  // Whether the estimate sits on the filter's state box: there the covariance no longer describes the
+  // error (the clamp moved the state, not the data).
+  bool on_state_bound() const {
+    const FrictionState<Scalar> x = friction_.state();
+    return x.minCoeff() <= calibration_.filter.state_min || x.maxCoeff() >= calibration_.filter.state_max;
+  }
+
   void note_filter_health(const FrictionStepResult<Scalar>& learned) {
     const UkfStatus& s = learned.status;
     const bool fault = s.has(UkfFlag::kCholeskyFailed) || s.has(UkfFlag::kCovarianceReset) ||
@@ -312,7 +385,8 @@ class MuEstimator {
       wheels[wheel].kiencke_long = slips.kiencke_long[wheel];
       wheels[wheel].kiencke_lat = slips.kiencke_lat[wheel];
       wheels[wheel].normal_force = loads.normal_force[wheel];
-      wheels[wheel].informed = friction_.informed(wheel);
+      wheels[wheel].informed_x = friction_.informed_x(wheel);
+      wheels[wheel].informed_y = friction_.informed_y(wheel);
     }
     MU_PROFILE_SCOPE(kFusion);
     const FrictionState<Scalar>& x = friction_.state();
@@ -321,7 +395,7 @@ class MuEstimator {
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
       output_.mu_x[wheel] = x(mu_x_index(wheel));
       output_.mu_y[wheel] = x(mu_y_index(wheel));
-      output_.wheel_informed[wheel] = wheels[wheel].informed;
+      output_.wheel_informed[wheel] = wheels[wheel].informed();
       output_.optimal_slip[wheel] = fused.wheel[wheel].optimal_slip;
     }
     output_.has_estimate = fused.available && math::is_finite(fused.mu_peak) && math::is_finite(fused.sigma);
@@ -352,7 +426,8 @@ class MuEstimator {
       output_.status = EstimatorStatus::kNotExcited;
       output_.has_estimate = false;
     } else if (!(band <= calibration_.status.valid_max_band_width) ||
-               friction_.informed_time() < calibration_.status.min_informed_time) {
+               friction_.informed_time() < calibration_.status.min_informed_time ||
+               !(mean_nis_ <= calibration_.status.max_mean_nis) || on_state_bound()) {
       output_.status = EstimatorStatus::kConverging;
     } else {
       output_.status = EstimatorStatus::kValid;
@@ -370,6 +445,7 @@ class MuEstimator {
   FilteredDerivative yaw_accel_{};
   PerWheel<FilteredDerivative> wheel_accel_{};
   EstimatorOutput<Scalar> output_{};
+  Scalar mean_nis_ = Scalar(1);  // starts at the consistent value: no evidence either way
   std::uint32_t fault_steps_left_ = 0;
   std::uint32_t unusable_steps_ = 0;
   bool had_usable_inputs_ = false;

@@ -19,7 +19,6 @@ enum class Section : std::uint8_t {
   kSigmaPoints,     // sigma points and the measurement model through them
   kCovariances,     // S and Pxz from the sigma points
   kGain,            // the gain solve and the state/covariance correction
-  kHold,            // the pseudo-observations that hold unexcited states
   kFusion,          // the comprehensive mu_peak from the per-wheel coefficients
   kCount,
 };
@@ -40,8 +39,6 @@ inline const char* to_string(Section section) {
       return "covariances";
     case Section::kGain:
       return "gain";
-    case Section::kHold:
-      return "hold_unexcited";
     case Section::kFusion:
       return "fusion";
     case Section::kCount:

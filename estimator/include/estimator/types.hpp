@@ -17,6 +17,12 @@ inline constexpr std::size_t kNumWheels = 4;
 
 // The friction filter's state: mu_x FL FR RL RR, then mu_y FL FR RL RR.
 inline constexpr int kFrictionStates = 2 * static_cast<int>(kNumWheels);
+// The friction filter's whole state: the eight coefficients, then the errors of the pre-estimated v_x
+// and v_y. The slips that the coefficients are inferred from depend on those velocities, so they are
+// estimated jointly with the coefficients instead of being taken as exact.
+inline constexpr int kLongVelocityErrorIndex = kFrictionStates;
+inline constexpr int kLatVelocityErrorIndex = kFrictionStates + 1;
+inline constexpr int kFilterStates = kFrictionStates + 2;
 
 template <typename Scalar>
 using PerWheel = std::array<Scalar, kNumWheels>;

@@ -279,13 +279,18 @@ class Ukf {
   // block in inactive rows) are kept when the gate or the S checks reject the update; when the update
   // stops earlier (non-finite input, covariance not factorisable) the NIS is NaN and the innovation
   // and S are those of the previous update.
+  //
+  // A state with consider(i) set is a Schmidt "consider" parameter: its uncertainty enters S through h
+  // like any other state's, but its gain row is zero, so the update moves neither its value nor its
+  // variance, only its correlations with the states that are estimated (Schmidt-Kalman filter).
   template <typename MeasurementModel>
   UkfUpdateResult<Scalar> update(const MeasurementVector& z, MeasurementModel&& h, const MeasurementMatrix& R,
                                  Gate gate = Gate::kApply,
-                                 const MeasurementMask& active = MeasurementMask::Constant(true)) {
+                                 const MeasurementMask& active = MeasurementMask::Constant(true),
+                                 const StateMask& consider = StateMask::Constant(false)) {
     status_ = UkfStatus{};
     nis_ = std::numeric_limits<Scalar>::quiet_NaN();
-    const bool applied = update_unpublished(z, h, R, gate, active);
+    const bool applied = update_unpublished(z, h, R, gate, active, consider);
     UkfUpdateResult<Scalar> result;
     result.applied = applied;
     result.nis = nis_;
@@ -451,7 +456,7 @@ class Ukf {
 
   template <typename MeasurementModel>
   bool update_unpublished(const MeasurementVector& z, MeasurementModel& h, const MeasurementMatrix& R,
-                          Gate gate, const MeasurementMask& active) {
+                          Gate gate, const MeasurementMask& active, const StateMask& consider) {
     const Eigen::Index active_rows = active.count();
     if (active_rows == 0) {
       return false;
@@ -478,7 +483,7 @@ class Ukf {
       reject_by_gate();
       return false;
     }
-    apply_gain();
+    apply_gain(consider);
     if (!settle_estimate()) {
       return false;
     }
@@ -593,9 +598,17 @@ class Ukf {
   // K = Pxz S^-1 by a solve (S is symmetric, so K^T = S^-1 Pxz^T); P -= K S K^T = K Pxz^T.
   // One column at a time: Eigen's matrix right-hand-side solve goes through its level-3 blocking,
   // which references malloc and static cache sizes; the vector solve does not.
-  void apply_gain() {
+  //
+  // With consider states c (zero gain rows) and estimated states a, the exact covariance of the
+  // suboptimal gain is P_aa -= K_a Pxz_a^T, P_ac -= K_a Pxz_c^T (and its transpose), P_cc unchanged:
+  // M = K Pxz^T with the c rows of K zero gives every term, read from row a of M.
+  void apply_gain(const StateMask& consider) {
     MU_PROFILE_SCOPE(kGain);
     for (Eigen::Index j = 0; j < NX; ++j) {
+      if (consider(j)) {
+        gain_transposed_.col(j).setZero();
+        continue;
+      }
       gain_column_ = cross_covariance_.row(j).transpose();
       innovation_llt_.solveInPlace(gain_column_);
       gain_transposed_.col(j) = gain_column_;
@@ -604,7 +617,16 @@ class Ukf {
     state_.noalias() += gain_transposed_.transpose() * innovation_;
     // Coefficient-based: for an 8x7 by 7x8 product Eigen would otherwise take its blocked GEMM kernel,
     // which is built for large matrices (more code, and slower at this size on the target).
-    covariance_.noalias() -= gain_transposed_.transpose().lazyProduct(cross_covariance_.transpose());
+    gain_times_cross_.noalias() = gain_transposed_.transpose().lazyProduct(cross_covariance_.transpose());
+    for (Eigen::Index i = 0; i < NX; ++i) {
+      for (Eigen::Index j = 0; j < NX; ++j) {
+        if (!consider(i)) {
+          covariance_(i, j) -= gain_times_cross_(i, j);
+        } else if (!consider(j)) {
+          covariance_(i, j) -= gain_times_cross_(j, i);
+        }
+      }
+    }
   }
 
   bool hold_states_unpublished(const StateMask& hold, Scalar variance_bound) {
@@ -698,6 +720,7 @@ class Ukf {
   MeasurementVector measurement_deviation_ = MeasurementVector::Zero();
   CrossMatrix cross_covariance_ = CrossMatrix::Zero();
   Eigen::Matrix<Scalar, NZ, NX> gain_transposed_ = Eigen::Matrix<Scalar, NZ, NX>::Zero();
+  StateMatrix gain_times_cross_ = StateMatrix::Zero();  // K Pxz^T
   MeasurementVector gain_column_ = MeasurementVector::Zero();
   Eigen::LLT<MeasurementMatrix> innovation_llt_;
 

@@ -30,10 +30,9 @@ struct VehicleParams {
   Scalar rolling_radius = math::lit<Scalar>(0.31L);
   Scalar wheel_inertia = math::lit<Scalar>(0.9L);    // spin inertia of one wheel [kg m^2], RECON
   Scalar steering_ratio = math::lit<Scalar>(16.0L);  // steering-wheel angle / road-wheel angle [-], RECON
-  // Axle cornering stiffness [N/rad]: twice the MF87 set's C_alpha (method.md 4.2) at the static
-  // wheel load of these defaults (4509 N front, 2415 N rear per wheel).
-  Scalar cornering_stiffness_front = math::lit<Scalar>(121000.0L);
-  Scalar cornering_stiffness_rear = math::lit<Scalar>(92500.0L);
+  // Rolling resistance coefficient f_r [-]: the force f_r Fz that each rolling tyre takes against the
+  // direction of travel (0.008-0.015 for passenger car tyres on asphalt).
+  Scalar rolling_resistance = math::lit<Scalar>(0.012L);
   // Floor for a computed wheel load [N]: a lifted wheel keeps a positive load, so nothing downstream
   // divides by zero or normalises by a negative load.
   Scalar min_wheel_load = math::lit<Scalar>(50.0L);
@@ -191,16 +190,18 @@ WheelLoads<Scalar> wheel_loads(const VehicleParams<Scalar>& params, Scalar long_
 }
 
 // Lateral velocity of the CG [m/s] that the linear single-track model predicts in steady cornering,
-// from measured yaw rate [rad/s] and lateral specific force [m/s^2]. Steady state (dr/dt = 0) puts the
+// from measured yaw rate [rad/s], lateral specific force [m/s^2] and the rear axle's cornering
+// stiffness [N/rad] (the estimator takes it from the calibrated tyre set at the static rear loads).
+// Steady state (dr/dt = 0) puts the
 // rear axle force at m a_y a / L; the rear slip angle -(v_y - b r)/|v_x| then gives v_y. It needs only
 // the rear axle in its linear range and no steer angle, so it stays usable when the front axle
 // saturates on a low-mu road; |v_x| keeps it right in reverse, where the tyre force still opposes the
 // lateral sliding.
 template <typename Scalar>
 Scalar steady_state_lateral_velocity(const VehicleParams<Scalar>& params, Scalar long_velocity,
-                                     Scalar yaw_rate, Scalar lat_accel) {
+                                     Scalar yaw_rate, Scalar lat_accel, Scalar rear_cornering_stiffness) {
   const Scalar rear_axle_force = params.mass * lat_accel * params.cg_to_front_axle / wheelbase(params);
-  const Scalar rear_slip_angle = rear_axle_force / params.cornering_stiffness_rear;
+  const Scalar rear_slip_angle = rear_axle_force / rear_cornering_stiffness;
   return params.cg_to_rear_axle * yaw_rate - math::abs(long_velocity) * rear_slip_angle;
 }
 

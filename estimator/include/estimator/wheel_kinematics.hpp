@@ -127,13 +127,49 @@ class LowSpeedMode {
   bool active_ = true;
 };
 
+// First-order sensitivity of a wheel's slips to errors of the body velocities v_x, v_y used to compute
+// them [1/(m/s), rad/(m/s)]: the chain rule through the wheel-frame velocity (v_cx, v_cy), which moves
+// by (cos delta, -sin delta) per unit v_x and (sin delta, cos delta) per unit v_y. With
+// kappa = (w - u) / |u| and alpha = -atan2(v_cy, |u|) (u = v_cx):
+//   dkappa/du = -sign(u) w / u^2,  dalpha/du = sign(u) v_cy / (u^2 + v_cy^2),  dalpha/dv_cy = -|u| / (u^2 +
+//   v_cy^2).
+template <typename Scalar>
+struct SlipSensitivity {
+  Scalar kappa_per_long_velocity = Scalar(0);
+  Scalar kappa_per_lat_velocity = Scalar(0);
+  Scalar alpha_per_long_velocity = Scalar(0);
+  Scalar alpha_per_lat_velocity = Scalar(0);
+};
+
+template <typename Scalar>
+SlipSensitivity<Scalar> slip_sensitivity(Scalar circumferential_speed, PlaneVector<Scalar> wheel_velocity,
+                                         Scalar steer_angle, Scalar speed_floor) {
+  const Scalar u = wheel_velocity.x;
+  const Scalar speed_squared = u * u + wheel_velocity.y * wheel_velocity.y;
+  SlipSensitivity<Scalar> s;
+  if (!(math::abs(u) > speed_floor) || !(speed_squared > Scalar(0))) {
+    return s;  // below the floor the slip denominators are constant: treated as insensitive
+  }
+  const Scalar kappa_per_u = -math::sign(u) * circumferential_speed / (u * u);
+  const Scalar alpha_per_u = math::sign(u) * wheel_velocity.y / speed_squared;
+  const Scalar alpha_per_v = -math::abs(u) / speed_squared;
+  const Scalar c = math::cos(steer_angle);
+  const Scalar sn = math::sin(steer_angle);
+  s.kappa_per_long_velocity = kappa_per_u * c;
+  s.kappa_per_lat_velocity = kappa_per_u * sn;
+  s.alpha_per_long_velocity = alpha_per_u * c - alpha_per_v * sn;
+  s.alpha_per_lat_velocity = alpha_per_u * sn + alpha_per_v * c;
+  return s;
+}
+
 template <typename Scalar>
 struct WheelSlips {
-  PerWheel<PlaneVector<Scalar>> wheel_velocity{};  // (v_cx, v_cy) in each wheel frame [m/s]
-  PerWheel<Scalar> slip_angle{};                   // alpha [rad]
-  PerWheel<Scalar> slip_ratio{};                   // MF kappa [-]
-  PerWheel<Scalar> kiencke_long{};                 // s_L [-]
-  PerWheel<Scalar> kiencke_lat{};                  // s_S [-]
+  PerWheel<PlaneVector<Scalar>> wheel_velocity{};   // (v_cx, v_cy) in each wheel frame [m/s]
+  PerWheel<Scalar> slip_angle{};                    // alpha [rad]
+  PerWheel<Scalar> slip_ratio{};                    // MF kappa [-]
+  PerWheel<Scalar> kiencke_long{};                  // s_L [-]
+  PerWheel<Scalar> kiencke_lat{};                   // s_S [-]
+  PerWheel<SlipSensitivity<Scalar>> sensitivity{};  // to errors of v_x, v_y (valid with slip_ratio_valid)
   PerWheel<bool> slip_angle_valid{};
   PerWheel<bool> slip_ratio_valid{};  // also needs a valid wheel speed
   bool low_speed = true;
@@ -173,6 +209,8 @@ WheelSlips<Scalar> compute_wheel_slips(const VehicleParams<Scalar>& params, cons
       continue;
     }
     slips.slip_ratio[wheel] = slip_ratio(speed.value, velocity.x, params.slip_speed_floor);
+    slips.sensitivity[wheel] = slip_sensitivity(
+        speed.value, velocity, wheel_steer_angle(front_steer_angle, wheel), params.slip_speed_floor);
     const KienckeSlip<Scalar> kiencke = kiencke_slip(speed.value, velocity, params.slip_speed_floor);
     slips.kiencke_long[wheel] = kiencke.longitudinal;
     slips.kiencke_lat[wheel] = kiencke.lateral;

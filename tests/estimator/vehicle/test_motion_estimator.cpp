@@ -58,7 +58,8 @@ MotionInputs<Scalar> inputs_from_truth(const Truth& truth, Noise& noise) {
 
 template <typename Scalar>
 MotionEstimator<Scalar> make_estimator() {
-  return MotionEstimator<Scalar>(VehicleParams<Scalar>{}, MotionEstimatorParams<Scalar>{});
+  return MotionEstimator<Scalar>(VehicleParams<Scalar>{}, MotionEstimatorParams<Scalar>{},
+                                 s<Scalar>(ReferenceCar{}.cr));
 }
 
 // How a scenario damages one wheel sensor.

@@ -19,8 +19,6 @@ void defaults_match_reference_car() {
   EXPECT_EQ(params.track_front, s<Scalar>(car.tf));
   EXPECT_EQ(params.track_rear, s<Scalar>(car.tr));
   EXPECT_EQ(params.cg_height, s<Scalar>(car.h));
-  EXPECT_EQ(params.cornering_stiffness_front, s<Scalar>(car.cf));
-  EXPECT_EQ(params.cornering_stiffness_rear, s<Scalar>(car.cr));
 }
 VEHICLE_TEST_FLOAT_AND_DOUBLE(defaults_match_reference_car)
 
@@ -193,7 +191,7 @@ void steady_state_lateral_velocity_matches_single_track() {
     for (double steer : {-0.04, 0.01, 0.03}) {
       const SingleTrackSteadyState st = single_track_steady_state(car, vx, steer);
       const Scalar vy = steady_state_lateral_velocity(params, s<Scalar>(vx), s<Scalar>(st.yaw_rate),
-                                                      s<Scalar>(st.lat_accel));
+                                                      s<Scalar>(st.lat_accel), s<Scalar>(car.cr));
       EXPECT_NEAR(static_cast<double>(vy), st.vy, tolerance<Scalar>(1e-9, 1e-5)) << vx << " " << steer;
     }
   }

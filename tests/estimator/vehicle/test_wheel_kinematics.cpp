@@ -218,7 +218,8 @@ void reverse_circle_is_consistent_with_single_track() {
   const double vx = -4.0;
   const double r = -0.2;  // reversing while turning right at the front: the car rotates clockwise
   const double ay = vx * r;
-  const Scalar vy = steady_state_lateral_velocity(params, s<Scalar>(vx), s<Scalar>(r), s<Scalar>(ay));
+  const Scalar vy =
+      steady_state_lateral_velocity(params, s<Scalar>(vx), s<Scalar>(r), s<Scalar>(ay), s<Scalar>(car.cr));
   const WheelSlips<Scalar> slips =
       compute_wheel_slips(params, motion<Scalar>(vx, static_cast<double>(vy), r), Scalar(0),
                           measured_speeds<Scalar>(vx, vx, vx, vx), false);

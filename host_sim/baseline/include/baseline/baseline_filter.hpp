@@ -67,6 +67,8 @@ class BaselineFrictionFilter {
   const est::UkfCounters& counters() const { return filter_.counters(); }
   std::uint32_t reinflations() const { return reinflations_; }
   bool informed(std::size_t wheel) const { return informed_x_[wheel] || informed_y_[wheel]; }
+  bool informed_x(std::size_t wheel) const { return informed_x_[wheel]; }
+  bool informed_y(std::size_t wheel) const { return informed_y_[wheel]; }
   bool any_informed() const {
     for (std::size_t wheel = 0; wheel < est::kNumWheels; ++wheel) {
       if (informed(wheel)) {
