@@ -18,6 +18,7 @@
 #include <array>
 
 #include "estimator/scalar_math.hpp"
+#include "estimator/slip_jet.hpp"
 
 namespace mu::est {
 
@@ -40,32 +41,48 @@ namespace detail {
 template <typename Scalar>
 inline constexpr Scalar kMinTyreLoad = Scalar(1);  // [N]
 
+// The formulas below are written once for a plain Scalar and for a SlipJet (slip_jet.hpp), which carries
+// the slopes in kappa and alpha along: T is the type of anything that depends on the slips, Scalar of
+// what depends only on the load and the coefficients.
+
 // scalar_math.hpp has no tan; sin/cos keep to its specialisation points.
-template <typename Scalar>
-Scalar tangent(Scalar x) {
+template <typename T>
+T tangent(T x) {
   return math::sin(x) / math::cos(x);
 }
 
-template <typename Scalar>
-Scalar magic_argument(Scalar b, Scalar c, Scalar e, Scalar x) {
-  const Scalar bx = b * x;
+// cos(atan x) = 1 / sqrt(1 + x^2) exactly (atan lies in (-pi/2, pi/2)): one root instead of two
+// transcendental calls.
+template <typename T>
+T cos_atan(T x) {
+  return T(1) / math::sqrt(x * x + T(1));
+}
+
+// B may depend on the slips (the combined-slip weights) or not (the pure curves); x always may.
+template <typename B, typename X, typename Scalar>
+auto magic_argument(B b, Scalar c, Scalar e, X x) {
+  const auto bx = b * x;
   return c * math::atan(bx - e * (bx - math::atan(bx)));
 }
 
 // y = sin(C atan(Bx - E (Bx - atan Bx))), the Magic Formula without D and shifts (method.md 4.1).
-template <typename Scalar>
-Scalar magic_sine(Scalar b, Scalar c, Scalar e, Scalar x) {
+template <typename B, typename X, typename Scalar>
+auto magic_sine(B b, Scalar c, Scalar e, X x) {
   return math::sin(magic_argument(b, c, e, x));
 }
 
 // G(B, C, E, x) = cos(C atan(Bx - E (Bx - atan Bx))), the combined-slip weighting shape (method.md 4.4).
-template <typename Scalar>
-Scalar magic_cosine(Scalar b, Scalar c, Scalar e, Scalar x) {
+template <typename B, typename X, typename Scalar>
+auto magic_cosine(B b, Scalar c, Scalar e, X x) {
   return math::cos(magic_argument(b, c, e, x));
 }
 
 template <typename Scalar>
 Scalar degrees(Scalar radians) {
+  return radians * (Scalar(180) / math::pi<Scalar>());
+}
+template <typename Scalar>
+SlipJet<Scalar> degrees(const SlipJet<Scalar>& radians) {
   return radians * (Scalar(180) / math::pi<Scalar>());
 }
 
@@ -175,16 +192,22 @@ class MagicFormula2006 {
     return forces_iso(kappa, -alpha, fz);
   }
 
-  // Combined slip with the cosine weighting functions G (method.md 4.4).
-  TyreForces<Scalar> forces_iso(Scalar kappa, Scalar alpha_iso, Scalar fz) const {
+  // The same forces with their exact slopes in kappa and alpha (estimator convention).
+  TyreForces<SlipJet<Scalar>> forces_with_slopes(Scalar kappa, Scalar alpha, Scalar fz) const {
+    return forces_iso(SlipJet<Scalar>::kappa(kappa), -SlipJet<Scalar>::alpha(alpha), fz);
+  }
+
+  // Combined slip with the cosine weighting functions G (method.md 4.4). T: Scalar or SlipJet<Scalar>.
+  template <typename T>
+  TyreForces<T> forces_iso(T kappa, T alpha_iso, Scalar fz) const {
     if (!(fz > detail::kMinTyreLoad<Scalar>)) {
-      return {Scalar(0), Scalar(0)};
+      return {T(0), T(0)};
     }
     const Scalar dfz = load_increment(fz);
-    const Scalar alpha_star = detail::tangent(alpha_iso);
-    const Scalar fx = longitudinal_weight(kappa, alpha_star, dfz) * pure_fx(kappa, fz, dfz);
-    const Scalar fy = lateral_weight(kappa, alpha_star, dfz) * pure_fy(alpha_star, fz, dfz) +
-                      slip_induced_fy(kappa, alpha_star, fz, dfz);
+    const T alpha_star = detail::tangent(alpha_iso);
+    const T fx = longitudinal_weight(kappa, alpha_star, dfz) * pure_fx(kappa, fz, dfz);
+    const T fy = lateral_weight(kappa, alpha_star, dfz) * pure_fy(alpha_star, fz, dfz) +
+                 slip_induced_fy(kappa, alpha_star, fz, dfz);
     return {fx, fy};
   }
 
@@ -226,24 +249,27 @@ class MagicFormula2006 {
     return c_.pky1 * fz0 * math::sin(c_.pky4 * math::atan(fz / (c_.pky2 * fz0))) * c_.lky;
   }
 
-  Scalar pure_fx(Scalar kappa, Scalar fz, Scalar dfz) const {
-    const Scalar kappa_x = kappa + (c_.phx1 + c_.phx2 * dfz) * c_.lhx;
+  template <typename T>
+  T pure_fx(T kappa, Scalar fz, Scalar dfz) const {
+    const T kappa_x = kappa + (c_.phx1 + c_.phx2 * dfz) * c_.lhx;
     const Scalar shape = c_.pcx1 * c_.lcx;
     const Scalar peak = friction_x(dfz) * fz;
     const Scalar curvature = math::min((c_.pex1 + c_.pex2 * dfz + c_.pex3 * dfz * dfz) *
-                                           (Scalar(1) - c_.pex4 * math::sign(kappa_x)) * c_.lex,
+                                           (Scalar(1) - c_.pex4 * math::sign(value_of(kappa_x))) * c_.lex,
                                        Scalar(1));
     const Scalar stiffness_factor = stiffness_x(fz, dfz) / (shape * peak);
     const Scalar shift_v = fz * (c_.pvx1 + c_.pvx2 * dfz) * c_.lvx * degressive(c_.lmux);
     return peak * detail::magic_sine(stiffness_factor, shape, curvature, kappa_x) + shift_v;
   }
 
-  Scalar pure_fy(Scalar alpha_star, Scalar fz, Scalar dfz) const {
-    const Scalar alpha_y = alpha_star + (c_.phy1 + c_.phy2 * dfz) * c_.lhy;
+  template <typename T>
+  T pure_fy(T alpha_star, Scalar fz, Scalar dfz) const {
+    const T alpha_y = alpha_star + (c_.phy1 + c_.phy2 * dfz) * c_.lhy;
     const Scalar shape = c_.pcy1 * c_.lcy;
     const Scalar peak = friction_y(dfz) * fz;
-    const Scalar curvature = math::min(
-        (c_.pey1 + c_.pey2 * dfz) * (Scalar(1) - c_.pey3 * math::sign(alpha_y)) * c_.ley, Scalar(1));
+    const Scalar curvature =
+        math::min((c_.pey1 + c_.pey2 * dfz) * (Scalar(1) - c_.pey3 * math::sign(value_of(alpha_y))) * c_.ley,
+                  Scalar(1));
     const Scalar stiffness_factor = stiffness_y_iso(fz) / (shape * peak);
     const Scalar shift_v = fz * (c_.pvy1 + c_.pvy2 * dfz) * c_.lvy * degressive(c_.lmuy);
     return peak * detail::magic_sine(stiffness_factor, shape, curvature, alpha_y) + shift_v;
@@ -251,26 +277,29 @@ class MagicFormula2006 {
 
   // G_x,alpha, normalised to 1 at alpha = 0; it is positive by definition, the clamp only guards slip
   // angles far beyond the fitted range where the cosine would turn over.
-  Scalar longitudinal_weight(Scalar kappa, Scalar alpha_star, Scalar dfz) const {
-    const Scalar b = c_.rbx1 * math::cos(math::atan(c_.rbx2 * kappa)) * c_.lxal;
+  template <typename T>
+  T longitudinal_weight(T kappa, T alpha_star, Scalar dfz) const {
+    const T b = c_.rbx1 * detail::cos_atan(c_.rbx2 * kappa) * c_.lxal;
     const Scalar e = math::min(c_.rex1 + c_.rex2 * dfz, Scalar(1));
     const Scalar shift = c_.rhx1;
-    return math::max(detail::magic_cosine(b, c_.rcx1, e, alpha_star + shift), Scalar(0)) /
+    return math::max(detail::magic_cosine(b, c_.rcx1, e, alpha_star + shift), T(0)) /
            detail::magic_cosine(b, c_.rcx1, e, shift);
   }
 
-  Scalar lateral_weight(Scalar kappa, Scalar alpha_star, Scalar dfz) const {
-    const Scalar b = c_.rby1 * math::cos(math::atan(c_.rby2 * (alpha_star - c_.rby3))) * c_.lyka;
+  template <typename T>
+  T lateral_weight(T kappa, T alpha_star, Scalar dfz) const {
+    const T b = c_.rby1 * detail::cos_atan(c_.rby2 * (alpha_star - c_.rby3)) * c_.lyka;
     const Scalar e = math::min(c_.rey1 + c_.rey2 * dfz, Scalar(1));
     const Scalar shift = c_.rhy1 + c_.rhy2 * dfz;
-    return math::max(detail::magic_cosine(b, c_.rcy1, e, kappa + shift), Scalar(0)) /
+    return math::max(detail::magic_cosine(b, c_.rcy1, e, kappa + shift), T(0)) /
            detail::magic_cosine(b, c_.rcy1, e, shift);
   }
 
   // S_Vy,kappa: the lateral force that longitudinal slip itself induces (zero at kappa = 0).
-  Scalar slip_induced_fy(Scalar kappa, Scalar alpha_star, Scalar fz, Scalar dfz) const {
-    const Scalar amplitude =
-        friction_y(dfz) * fz * (c_.rvy1 + c_.rvy2 * dfz) * math::cos(math::atan(c_.rvy4 * alpha_star));
+  template <typename T>
+  T slip_induced_fy(T kappa, T alpha_star, Scalar fz, Scalar dfz) const {
+    const T amplitude =
+        friction_y(dfz) * fz * (c_.rvy1 + c_.rvy2 * dfz) * detail::cos_atan(c_.rvy4 * alpha_star);
     return amplitude * math::sin(c_.rvy5 * math::atan(c_.rvy6 * kappa)) * c_.lvyka;
   }
 
@@ -318,23 +347,31 @@ class MagicFormula87 {
   // combined theoretical slip sigma through the exact inverse of that map, kappa = sigma / (1 -+ sigma)
   // and alpha = atan(sigma), so the result is the pure force whenever the other slip is zero. Written
   // with r = |(kappa, tan alpha)| and q = |1 + kappa| (sigma = r / q) so a locked wheel (q = 0) stays finite.
-  TyreForces<Scalar> forces(Scalar kappa, Scalar alpha, Scalar fz, Scalar gamma) const {
-    const Scalar tan_alpha = detail::tangent(alpha);
-    const Scalar r = math::sqrt(kappa * kappa + tan_alpha * tan_alpha);
-    if (!(r > Scalar(0))) {
+  // T: Scalar or SlipJet<Scalar> (the forces with their slopes in kappa and alpha).
+  template <typename T>
+  TyreForces<T> forces(T kappa, T alpha, Scalar fz, Scalar gamma) const {
+    const T tan_alpha = detail::tangent(alpha);
+    const Scalar r_value = math::sqrt(value_of(kappa * kappa + tan_alpha * tan_alpha));
+    if (!(r_value > Scalar(0))) {
       return pure_forces(kappa, alpha, fz, gamma);
     }
-    const Scalar q = math::abs(Scalar(1) + kappa);
-    const Scalar kappa_equivalent =
-        kappa < Scalar(0) ? -r / (q + r) : r / math::max(q - r, kMinSlipDenominator * q);
-    const Scalar alpha_equivalent = math::sign(tan_alpha) * math::atan2(r, q);
-    const TyreForces<Scalar> at_sigma = pure_forces(kappa_equivalent, alpha_equivalent, fz, gamma);
+    const T r = math::sqrt(kappa * kappa + tan_alpha * tan_alpha);
+    const T q = math::abs(Scalar(1) + kappa);
+    const T kappa_equivalent =
+        value_of(kappa) < Scalar(0) ? -r / (q + r) : r / math::max(q - r, kMinSlipDenominator * q);
+    const T alpha_equivalent = math::sign(value_of(tan_alpha)) * math::atan2(r, q);
+    const TyreForces<T> at_sigma = pure_forces(kappa_equivalent, alpha_equivalent, fz, gamma);
     return {math::abs(kappa) / r * at_sigma.fx, math::abs(tan_alpha) / r * at_sigma.fy};
   }
 
-  TyreForces<Scalar> pure_forces(Scalar kappa, Scalar alpha, Scalar fz, Scalar gamma = Scalar(0)) const {
+  TyreForces<SlipJet<Scalar>> forces_with_slopes(Scalar kappa, Scalar alpha, Scalar fz) const {
+    return forces(SlipJet<Scalar>::kappa(kappa), SlipJet<Scalar>::alpha(alpha), fz, Scalar(0));
+  }
+
+  template <typename T>
+  TyreForces<T> pure_forces(T kappa, T alpha, Scalar fz, Scalar gamma = Scalar(0)) const {
     if (!(fz > detail::kMinTyreLoad<Scalar>)) {
-      return {Scalar(0), Scalar(0)};
+      return {T(0), T(0)};
     }
     const Scalar fz_kn = fz / Scalar(1000);
     return {pure_fx(Scalar(100) * kappa, fz_kn),
@@ -372,14 +409,16 @@ class MagicFormula87 {
            (Scalar(1) - a()[12] * math::abs(gamma_deg));
   }
 
-  Scalar pure_fx(Scalar kappa_percent, Scalar fz_kn) const {
+  template <typename T>
+  T pure_fx(T kappa_percent, Scalar fz_kn) const {
     const Scalar shape = b()[0];
     const Scalar peak = peak_x(fz_kn);
     const Scalar curvature = (b()[6] * fz_kn + b()[7]) * fz_kn + b()[8];
     return peak * detail::magic_sine(stiffness_x(fz_kn) / (shape * peak), shape, curvature, kappa_percent);
   }
 
-  Scalar pure_fy(Scalar alpha_deg, Scalar fz_kn, Scalar gamma_deg) const {
+  template <typename T>
+  T pure_fy(T alpha_deg, Scalar fz_kn, Scalar gamma_deg) const {
     const Scalar shape = a()[0];
     const Scalar peak = peak_y(fz_kn);
     const Scalar curvature = (a()[6] * fz_kn + a()[7]) * fz_kn + a()[8];

@@ -211,16 +211,10 @@ class MuEstimator {
                                               const SelectedTyre<Scalar>& tyre) {
     const WheelLoads<Scalar> loads = wheel_loads(calibration.vehicle, Scalar(0), Scalar(0));
     const Scalar fz = loads.normal_force[kRearLeft];
-    const Scalar slope =
-        (tyre.forces(Scalar(0), kSlipProbe<Scalar>, fz).fy - tyre.forces(Scalar(0), Scalar(0), fz).fy) /
-        kSlipProbe<Scalar>;
+    const Scalar slope = tyre.forces_with_slopes(Scalar(0), Scalar(0), fz).fy.d_alpha;
     return math::max(Scalar(2) * slope, kMinCorneringStiffness<Scalar>);
   }
 
-  // Slip steps of the finite differences of the tyre model [-], [rad]: well inside its linear range,
-  // far above float32 resolution of the forces.
-  template <typename S>
-  static constexpr S kSlipProbe = static_cast<S>(1e-3L);
   // A floor for the rear axle cornering stiffness [N/rad] (ice, few hundred N/deg), so the steady
   // state never divides by zero.
   template <typename S>
@@ -283,30 +277,23 @@ class MuEstimator {
   }
 
   // Fbar at the measured slips, and its first-order change with the errors of v_x and v_y: the tyre's
-  // slopes in kappa and alpha (forward differences) times the slips' sensitivities to the velocities.
+  // exact slopes in kappa and alpha times the slips' sensitivities to the velocities.
   void linearise_tyre(const WheelSlips<Scalar>& slips, const WheelLoads<Scalar>& loads, Scalar reference_peak,
                       std::size_t wheel, FrictionMeasurement<Scalar>& m) const {
-    const Scalar kappa = slips.slip_ratio[wheel];
-    const Scalar alpha = slips.slip_angle[wheel];
-    const Scalar fz = loads.normal_force[wheel];
-    const auto fbar = [&](Scalar k, Scalar a) {
-      return normalised_forces(tyre_, k, a, fz, calibration_.normaliser, reference_peak);
-    };
-    const TyreForces<Scalar> at = fbar(kappa, alpha);
-    const TyreForces<Scalar> kappa_step = fbar(kappa + kSlipProbe<Scalar>, alpha);
-    const TyreForces<Scalar> alpha_step = fbar(kappa, alpha + kSlipProbe<Scalar>);
-    const TyreForces<Scalar> per_kappa{(kappa_step.fx - at.fx) / kSlipProbe<Scalar>,
-                                       (kappa_step.fy - at.fy) / kSlipProbe<Scalar>};
-    const TyreForces<Scalar> per_alpha{(alpha_step.fx - at.fx) / kSlipProbe<Scalar>,
-                                       (alpha_step.fy - at.fy) / kSlipProbe<Scalar>};
+    const TyreForces<SlipJet<Scalar>> fbar =
+        normalised_forces_with_slopes(tyre_, slips.slip_ratio[wheel], slips.slip_angle[wheel],
+                                      loads.normal_force[wheel], calibration_.normaliser, reference_peak);
     const SlipSensitivity<Scalar>& d = slips.sensitivity[wheel];
-    m.normalised_force[wheel] = at;
+    const auto per_velocity = [](const SlipJet<Scalar>& force, Scalar kappa_per_v, Scalar alpha_per_v) {
+      return force.d_kappa * kappa_per_v + force.d_alpha * alpha_per_v;
+    };
+    m.normalised_force[wheel] = {fbar.fx.value, fbar.fy.value};
     m.force_per_long_velocity[wheel] = {
-        per_kappa.fx * d.kappa_per_long_velocity + per_alpha.fx * d.alpha_per_long_velocity,
-        per_kappa.fy * d.kappa_per_long_velocity + per_alpha.fy * d.alpha_per_long_velocity};
+        per_velocity(fbar.fx, d.kappa_per_long_velocity, d.alpha_per_long_velocity),
+        per_velocity(fbar.fy, d.kappa_per_long_velocity, d.alpha_per_long_velocity)};
     m.force_per_lat_velocity[wheel] = {
-        per_kappa.fx * d.kappa_per_lat_velocity + per_alpha.fx * d.alpha_per_lat_velocity,
-        per_kappa.fy * d.kappa_per_lat_velocity + per_alpha.fy * d.alpha_per_lat_velocity};
+        per_velocity(fbar.fx, d.kappa_per_lat_velocity, d.alpha_per_lat_velocity),
+        per_velocity(fbar.fy, d.kappa_per_lat_velocity, d.alpha_per_lat_velocity)};
   }
 
   // F_x = (T - J omega') / R_e from the wheel's spin equation, when PT_WheelTorques is present.

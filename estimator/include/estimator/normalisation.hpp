@@ -38,8 +38,9 @@ FrictionReference<typename Tyre::scalar_type> friction_reference(
 
 // (30)-(31): Fbar = F / mu_ref, per direction. The references are positive by construction (MF peaks
 // at a physical load, Burckhardt peaks of the typical roads).
-template <typename Scalar>
-TyreForces<Scalar> normalise(const TyreForces<Scalar>& forces, const FrictionReference<Scalar>& reference) {
+// T: Scalar, or SlipJet<Scalar> for forces that carry their slopes.
+template <typename T, typename Scalar>
+TyreForces<T> normalise(const TyreForces<T>& forces, const FrictionReference<Scalar>& reference) {
   return {forces.fx / reference.mu_x, forces.fy / reference.mu_y};
 }
 
@@ -51,6 +52,15 @@ TyreForces<typename Tyre::scalar_type> normalised_forces(const Tyre& tyre, typen
                                                          typename Tyre::scalar_type fz, Normaliser normaliser,
                                                          typename Tyre::scalar_type adjacent_road_peak) {
   return normalise(tyre.forces(kappa, alpha, fz),
+                   friction_reference(tyre, fz, normaliser, adjacent_road_peak));
+}
+
+// Fbar with its exact slopes in kappa and alpha, for the linearisation in the velocity errors.
+template <typename Tyre>
+TyreForces<SlipJet<typename Tyre::scalar_type>> normalised_forces_with_slopes(
+    const Tyre& tyre, typename Tyre::scalar_type kappa, typename Tyre::scalar_type alpha,
+    typename Tyre::scalar_type fz, Normaliser normaliser, typename Tyre::scalar_type adjacent_road_peak) {
+  return normalise(tyre.forces_with_slopes(kappa, alpha, fz),
                    friction_reference(tyre, fz, normaliser, adjacent_road_peak));
 }
 

@@ -18,6 +18,11 @@ class SelectedTyre {
   TyreForces<Scalar> forces(Scalar kappa, Scalar alpha, Scalar fz) const {
     return set_ == TyreSet::kMf87 ? mf87_.forces(kappa, alpha, fz) : mf2006_.forces(kappa, alpha, fz);
   }
+  // The same with their exact slopes in kappa and alpha [N per unit slip], [N/rad].
+  TyreForces<SlipJet<Scalar>> forces_with_slopes(Scalar kappa, Scalar alpha, Scalar fz) const {
+    return set_ == TyreSet::kMf87 ? mf87_.forces_with_slopes(kappa, alpha, fz)
+                                  : mf2006_.forces_with_slopes(kappa, alpha, fz);
+  }
   Scalar peak_mu_x(Scalar fz) const {
     return set_ == TyreSet::kMf87 ? mf87_.peak_mu_x(fz) : mf2006_.peak_mu_x(fz);
   }

@@ -314,5 +314,49 @@ TYRE_SCALAR_TEST(NoForceWithoutLoad) {
   expect_no_force_without_load(MagicFormula87<Scalar>());
 }
 
+// forces_with_slopes: the value is forces() and the slopes are the derivatives, checked against central
+// differences of forces() in double (step 1e-6, truncation error ~1e-12 relative) over combined slip
+// in both directions.
+template <typename Tyre>
+void expect_exact_slopes(const Tyre& tyre) {
+  constexpr double kStep = 1e-6;
+  constexpr double kRelTolerance = 1e-5;
+  for (const double fz : {2500.0, 4000.0, 6500.0}) {
+    for (const double kappa : {-0.3, -0.08, -0.01, 0.004, 0.02, 0.15}) {
+      for (const double alpha_deg : {-9.0, -1.5, 0.3, 2.0, 12.0}) {
+        const double alpha = deg(alpha_deg);
+        const TyreForces<SlipJet<double>> jet = tyre.forces_with_slopes(kappa, alpha, fz);
+        const TyreForces<double> f = tyre.forces(kappa, alpha, fz);
+        EXPECT_NEAR(jet.fx.value, f.fx, 1e-9 * fz);
+        EXPECT_NEAR(jet.fy.value, f.fy, 1e-9 * fz);
+        const TyreForces<double> k_up = tyre.forces(kappa + kStep, alpha, fz);
+        const TyreForces<double> k_down = tyre.forces(kappa - kStep, alpha, fz);
+        const TyreForces<double> a_up = tyre.forces(kappa, alpha + kStep, fz);
+        const TyreForces<double> a_down = tyre.forces(kappa, alpha - kStep, fz);
+        const double scale = 10.0 * fz;  // slopes are of order the load per unit slip or more
+        EXPECT_NEAR(jet.fx.d_kappa, (k_up.fx - k_down.fx) / (2 * kStep), kRelTolerance * scale);
+        EXPECT_NEAR(jet.fy.d_kappa, (k_up.fy - k_down.fy) / (2 * kStep), kRelTolerance * scale);
+        EXPECT_NEAR(jet.fx.d_alpha, (a_up.fx - a_down.fx) / (2 * kStep), kRelTolerance * scale);
+        EXPECT_NEAR(jet.fy.d_alpha, (a_up.fy - a_down.fy) / (2 * kStep), kRelTolerance * scale);
+      }
+    }
+  }
+}
+
+TEST(TyreSlopes, Mf2006SlopesAreTheDerivatives) { expect_exact_slopes(MagicFormula2006<double>()); }
+TEST(TyreSlopes, Mf87SlopesAreTheDerivatives) { expect_exact_slopes(MagicFormula87<double>()); }
+
+// MF87 without camber has no shifts, so its slopes at zero slip are the published BCD stiffnesses (the
+// 2006 set's horizontal shifts move its BCD point off zero slip).
+TEST(TyreSlopes, Mf87SlopesAtZeroSlipAreTheSlipStiffness) {
+  const MagicFormula87<double> tyre;
+  for (const double fz : {2500.0, 4000.0, 6500.0}) {
+    const SlipStiffness<double> k = tyre.slip_stiffness(fz);
+    const TyreForces<SlipJet<double>> at_zero = tyre.forces_with_slopes(0.0, 0.0, fz);
+    EXPECT_NEAR(at_zero.fx.d_kappa, k.longitudinal, 1e-9 * k.longitudinal) << fz;
+    EXPECT_NEAR(at_zero.fy.d_alpha, k.cornering, 1e-9 * k.cornering) << fz;
+  }
+}
+
 }  // namespace
 }  // namespace mu::est
