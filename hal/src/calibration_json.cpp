@@ -23,9 +23,9 @@ using Json = nlohmann::ordered_json;  // keeps the schema's order in the written
 
 // The loader must know every field. The sizes (LP64 layout) trip when Calibration gains or loses one:
 // then add it to or remove it from visit_calibration, and update the size here.
-static_assert(sizeof(est::Calibration<double>) == 632,
+static_assert(sizeof(est::Calibration<double>) == 640,
               "est::Calibration<double> changed: update visit_calibration in calibration_json.cpp");
-static_assert(sizeof(est::Calibration<float>) == 316,
+static_assert(sizeof(est::Calibration<float>) == 320,
               "est::Calibration<float> changed: update visit_calibration in calibration_json.cpp");
 
 // ---------------------------------------------------------------------------------------------- units
@@ -273,6 +273,7 @@ void visit_calibration(Visitor& root, Cal& c) {
     s.plain("min_slip_ratio", c.excitation.min_slip_ratio, kNonNegative);
     s.physical("min_slip_angle", c.excitation.min_slip_angle, kRadian, kNonNegative);
     s.physical("min_speed", c.excitation.min_speed, kMetrePerSecond, kPositive);
+    s.plain("release_fraction", c.excitation.release_fraction, kPositive);
   });
   root.section("status", [&c](auto& s) {
     s.plain("valid_max_band_width", c.status.valid_max_band_width, kPositive);

@@ -10,7 +10,7 @@
 namespace mu::test {
 
 // The comparison must name every field; the size (LP64 layout) trips when Calibration gains or loses one.
-static_assert(sizeof(est::Calibration<double>) == 632, "Calibration changed: update compare_calibrations");
+static_assert(sizeof(est::Calibration<double>) == 640, "Calibration changed: update compare_calibrations");
 
 struct FieldComparison {
   std::size_t compared = 0;
@@ -97,6 +97,7 @@ FieldComparison compare_calibrations(const est::Calibration<Scalar>& a, const es
   MU_COMPARE_FIELD(excitation.min_slip_ratio);
   MU_COMPARE_FIELD(excitation.min_slip_angle);
   MU_COMPARE_FIELD(excitation.min_speed);
+  MU_COMPARE_FIELD(excitation.release_fraction);
   MU_COMPARE_FIELD(status.valid_max_band_width);
   MU_COMPARE_FIELD(status.min_informed_time);
   MU_COMPARE_FIELD(status.fault_recovery_steps);
@@ -201,6 +202,7 @@ est::Calibration<Scalar> every_field_changed() {
   c.excitation.min_slip_ratio = S(0.004);
   c.excitation.min_slip_angle = S(0.006);
   c.excitation.min_speed = S(2.5);
+  c.excitation.release_fraction = S(0.7);
   c.status.valid_max_band_width = S(0.1);
   c.status.min_informed_time = S(0.4);
   c.status.fault_recovery_steps = 4000000000u;

@@ -85,6 +85,10 @@ struct ExcitationTuning {
   Scalar min_slip_ratio = math::lit<Scalar>(0.005L);    // [-]
   Scalar min_slip_angle = math::lit<Scalar>(0.00524L);  // [rad] (0.3 deg)
   Scalar min_speed = math::lit<Scalar>(3.0L);           // no update below this |v_x| [m/s]
+  // Hysteresis: an excited coefficient stays excited until its utilisation or slip falls below this
+  // fraction of the thresholds above, so slip noise around a threshold does not toggle the update (and
+  // pick the noise-inflated samples), and builds whose last bits differ do not decide differently.
+  Scalar release_fraction = math::lit<Scalar>(0.8L);  // (0, 1]
 };
 
 template <typename Scalar>
@@ -240,6 +244,7 @@ CalibrationError validate(const Calibration<Scalar>& c) {
     return CalibrationError::kSigmaPoints;
   }
   if (!positive(c.excitation.min_utilisation) || !positive(c.excitation.min_speed) ||
+      !positive(c.excitation.release_fraction) || !(c.excitation.release_fraction <= Scalar(1)) ||
       !(c.excitation.min_slip_ratio >= Scalar(0)) || !(c.excitation.min_slip_angle >= Scalar(0))) {
     return CalibrationError::kExcitation;
   }
@@ -285,7 +290,8 @@ inline const char* to_string(CalibrationError error) {
     case CalibrationError::kSigmaPoints:
       return "UKF sigma-point parameters invalid: need alpha > 0 and alpha^2 (8 + kappa) > 0";
     case CalibrationError::kExcitation:
-      return "excitation thresholds: utilisation and speed positive, slip thresholds not negative";
+      return "excitation thresholds: utilisation and speed positive, slip thresholds not negative, "
+             "release fraction in (0, 1]";
     case CalibrationError::kStatus:
       return "status: valid band width, mean NIS limit and NIS window must be positive, min informed time "
              "not "

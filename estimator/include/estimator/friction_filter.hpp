@@ -78,6 +78,45 @@ struct FrictionStepResult {
   UkfStatus status;
 };
 
+// Which coefficients the data of this step can inform: utilisation |Fbar| / Fz and slip above their
+// thresholds, or, for a coefficient excited in the previous step, above release_fraction of them
+// (hysteresis).
+template <typename Scalar>
+class ExcitationGate {
+ public:
+  explicit ExcitationGate(const ExcitationTuning<Scalar>& tuning) : tuning_(tuning) {}
+
+  void mark(const FrictionMeasurement<Scalar>& m, FrictionStepResult<Scalar>& result) {
+    for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
+      const Scalar load = m.normal_force[wheel];
+      excited_x_[wheel] =
+          load > Scalar(0) && above(excited_x_[wheel], math::abs(m.normalised_force[wheel].fx),
+                                    math::abs(m.slip_ratio[wheel]), load, tuning_.min_slip_ratio);
+      excited_y_[wheel] =
+          load > Scalar(0) && above(excited_y_[wheel], math::abs(m.normalised_force[wheel].fy),
+                                    math::abs(m.slip_angle[wheel]), load, tuning_.min_slip_angle);
+    }
+    result.excited_x = excited_x_;
+    result.excited_y = excited_y_;
+  }
+
+  // No step ran (standstill, low speed, a reset): nothing stays excited.
+  void end() {
+    excited_x_.fill(false);
+    excited_y_.fill(false);
+  }
+
+ private:
+  bool above(bool was_excited, Scalar force, Scalar slip, Scalar load, Scalar min_slip) const {
+    const Scalar scale = was_excited ? tuning_.release_fraction : Scalar(1);
+    return force >= scale * tuning_.min_utilisation * load && slip >= scale * min_slip;
+  }
+
+  ExcitationTuning<Scalar> tuning_;
+  PerWheel<bool> excited_x_{};
+  PerWheel<bool> excited_y_{};
+};
+
 template <typename Scalar>
 class FrictionFilter {
  public:
@@ -103,6 +142,7 @@ class FrictionFilter {
     x0(kLatVelocityErrorIndex) = Scalar(0);
     informed_x_.fill(false);
     informed_y_.fill(false);
+    excitation_.end();
     informed_time_ = Scalar(0);
     return filter_.initialise(x0, prior_covariance());
   }
@@ -111,13 +151,16 @@ class FrictionFilter {
     FrictionStepResult<Scalar> result;
     filter_.predict_random_walk(process_noise(dt));
     result.status.merge(filter_.status());
-    mark_excitation(m, result);
+    excitation_.mark(m, result);
     if (any_excited(result)) {
       update(m, result);
       informed_time_ += dt;
     }
     return result;
   }
+
+  // The caller skips step() (standstill, low speed): whatever was excited is no longer.
+  void end_excitation() { excitation_.end(); }
 
   // The eight peak coefficients and their covariance (the velocity errors are internal).
   FrictionState<Scalar> state() const { return filter_.state().template head<kFrictionStates>(); }
@@ -240,17 +283,6 @@ class FrictionFilter {
     return Q;
   }
 
-  void mark_excitation(const FrictionMeasurement<Scalar>& m, FrictionStepResult<Scalar>& result) const {
-    for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
-      const Scalar load = m.normal_force[wheel];
-      const Scalar threshold = excitation_.min_utilisation * load;
-      result.excited_x[wheel] = load > Scalar(0) && math::abs(m.normalised_force[wheel].fx) >= threshold &&
-                                math::abs(m.slip_ratio[wheel]) >= excitation_.min_slip_ratio;
-      result.excited_y[wheel] = load > Scalar(0) && math::abs(m.normalised_force[wheel].fy) >= threshold &&
-                                math::abs(m.slip_angle[wheel]) >= excitation_.min_slip_angle;
-    }
-  }
-
   static bool any(const PerWheel<bool>& flags) { return flags[0] || flags[1] || flags[2] || flags[3]; }
 
   static bool any_excited(const FrictionStepResult<Scalar>& result) {
@@ -332,7 +364,7 @@ class FrictionFilter {
 
   VehicleParams<Scalar> vehicle_;
   FilterTuning<Scalar> tuning_;
-  ExcitationTuning<Scalar> excitation_;
+  ExcitationGate<Scalar> excitation_;
   Scalar nominal_dt_;
   Filter filter_;
   PerWheel<bool> informed_x_{};

@@ -135,6 +135,7 @@ class MuEstimator {
       note_consistency(learned, dt);
     } else {
       output_.excitation = Scalar(0);
+      friction_.end_excitation();
       for (FilteredDerivative& wheel : wheel_accel_) {
         wheel.forget();  // a stale sample from before the stop would give one huge derivative
       }

@@ -46,14 +46,17 @@ class BaselineFrictionFilter {
                        est::FrictionCovariance<Scalar>::Identity() * tuning_.initial_variance);
     informed_x_.fill(false);
     informed_y_.fill(false);
+    excitation_.end();
     informed_time_ = Scalar(0);
   }
+
+  void end_excitation() { excitation_.end(); }
 
   est::FrictionStepResult<Scalar> step(const est::FrictionMeasurement<Scalar>& m, Scalar dt) {
     est::FrictionStepResult<Scalar> result;
     filter_.predict_random_walk(process_noise(dt));
     result.status.merge(filter_.status());
-    mark_excitation(m, result);
+    excitation_.mark(m, result);
     if (any_excited(result)) {
       update(m, result);
       informed_time_ += dt;
@@ -124,20 +127,6 @@ class BaselineFrictionFilter {
   est::FrictionCovariance<Scalar> process_noise(Scalar dt) const {
     const Scalar steps = est::math::clamp(dt / nominal_dt_, Scalar(0), Scalar(10));
     return est::FrictionCovariance<Scalar>::Identity() * (tuning_.process_noise * steps);
-  }
-
-  void mark_excitation(const est::FrictionMeasurement<Scalar>& m,
-                       est::FrictionStepResult<Scalar>& result) const {
-    for (std::size_t wheel = 0; wheel < est::kNumWheels; ++wheel) {
-      const Scalar load = m.normal_force[wheel];
-      const Scalar threshold = excitation_.min_utilisation * load;
-      result.excited_x[wheel] = load > Scalar(0) &&
-                                est::math::abs(m.normalised_force[wheel].fx) >= threshold &&
-                                est::math::abs(m.slip_ratio[wheel]) >= excitation_.min_slip_ratio;
-      result.excited_y[wheel] = load > Scalar(0) &&
-                                est::math::abs(m.normalised_force[wheel].fy) >= threshold &&
-                                est::math::abs(m.slip_angle[wheel]) >= excitation_.min_slip_angle;
-    }
   }
 
   static bool any_excited(const est::FrictionStepResult<Scalar>& result) {
@@ -219,7 +208,7 @@ class BaselineFrictionFilter {
 
   est::VehicleParams<Scalar> vehicle_;
   est::FilterTuning<Scalar> tuning_;
-  est::ExcitationTuning<Scalar> excitation_;
+  est::ExcitationGate<Scalar> excitation_;
   Scalar nominal_dt_;
   PeakScaledTyre<Scalar> tyre_;
   Filter filter_;
