@@ -8,6 +8,14 @@ target_compile_options(mu_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Woverloaded-virtual>
   -Werror)
 
+# Nothing in the project reads errno, and with it the compiler must keep a library call behind every
+# sqrt (the tyre formulas take several per wheel and step); IEEE results are unchanged.
+add_compile_options(-fno-math-errno)
+# The same rounding on every build: GCC fuses a*b+c into one FMA where the CPU has one (the Cortex-M4F
+# and M7 do, the x86-64 baseline does not), so host and target would round differently at every
+# multiply-add and decide differently wherever a value sits at a threshold (gate, excitation, status).
+add_compile_options(-ffp-contract=off)
+
 # "host" preset: optimised with asserts on (Release without NDEBUG).
 set(CMAKE_C_FLAGS_RELEASE "-O2" CACHE STRING "" FORCE)
 set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "" FORCE)

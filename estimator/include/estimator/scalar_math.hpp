@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "estimator/float_math.hpp"
+
 namespace mu::est::math {
 
 // A literal converted to Scalar at compile time. Both overloads exist so that neither a plain nor an
@@ -47,6 +49,27 @@ Scalar atan(Scalar x) {
 template <typename Scalar>
 Scalar atan2(Scalar y, Scalar x) {
   return std::atan2(y, x);
+}
+// float: the project's own functions (float_math.hpp), the same bits on every build.
+template <>
+inline float exp<float>(float x) {
+  return single::exp(x);
+}
+template <>
+inline float sin<float>(float x) {
+  return single::sin(x);
+}
+template <>
+inline float cos<float>(float x) {
+  return single::cos(x);
+}
+template <>
+inline float atan<float>(float x) {
+  return single::atan(x);
+}
+template <>
+inline float atan2<float>(float y, float x) {
+  return single::atan2(y, x);
 }
 template <typename Scalar>
 Scalar abs(Scalar x) {
