@@ -533,17 +533,20 @@ class Ukf {
     const std::size_t n = static_cast<std::size_t>(NX);
     innovation_covariance_ = R;
     cross_covariance_.setZero();
+    // S is symmetric: only its lower triangle is accumulated (coefficient-wise, half the products),
+    // then mirrored.
     for (std::size_t k = 0; k < kNumSigmaPoints; ++k) {
       measurement_deviation_ = predicted_measurements_[k] - measurement_mean_;
-      innovation_covariance_.noalias() +=
-          covariance_weight(k) * measurement_deviation_ * measurement_deviation_.transpose();
+      innovation_covariance_.template triangularView<Eigen::Lower>() +=
+          (covariance_weight(k) * measurement_deviation_).lazyProduct(measurement_deviation_.transpose());
     }
+    innovation_covariance_.template triangularView<Eigen::StrictlyUpper>() =
+        innovation_covariance_.transpose();
     for (std::size_t j = 0; j < n; ++j) {
       measurement_deviation_ = predicted_measurements_[1u + j] - predicted_measurements_[1u + n + j];
       cross_covariance_.noalias() += weights_.other * sigma_offsets_.col(static_cast<Eigen::Index>(j)) *
                                      measurement_deviation_.transpose();
     }
-    symmetrise(innovation_covariance_);
   }
 
   // An inactive row gets innovation 0, no cross-covariance and a unit, uncoupled S block: S^-1 is then
@@ -600,8 +603,7 @@ class Ukf {
   // which references malloc and static cache sizes; the vector solve does not.
   //
   // With consider states c (zero gain rows) and estimated states a, the exact covariance of the
-  // suboptimal gain is P_aa -= K_a Pxz_a^T, P_ac -= K_a Pxz_c^T (and its transpose), P_cc unchanged:
-  // M = K Pxz^T with the c rows of K zero gives every term, read from row a of M.
+  // suboptimal gain is P_aa -= K_a Pxz_a^T, P_ac -= K_a Pxz_c^T (and its transpose), P_cc unchanged.
   void apply_gain(const StateMask& consider) {
     MU_PROFILE_SCOPE(kGain);
     for (Eigen::Index j = 0; j < NX; ++j) {
@@ -615,18 +617,18 @@ class Ukf {
     }
     save_backup();
     state_.noalias() += gain_transposed_.transpose() * innovation_;
-    // Coefficient-based: for an 8x7 by 7x8 product Eigen would otherwise take its blocked GEMM kernel,
-    // which is built for large matrices (more code, and slower at this size on the target).
-    gain_times_cross_.noalias() = gain_transposed_.transpose().lazyProduct(cross_covariance_.transpose());
-    for (Eigen::Index i = 0; i < NX; ++i) {
-      for (Eigen::Index j = 0; j < NX; ++j) {
+    // M is symmetric where both terms exist (K_i Pxz_j^T = Pxz_i S^-1 Pxz_j^T), so the lower triangle
+    // is formed, one 1 x NZ dot product per entry from whichever side has an estimated row, and mirrored.
+    for (Eigen::Index j = 0; j < NX; ++j) {
+      for (Eigen::Index i = j; i < NX; ++i) {
         if (!consider(i)) {
-          covariance_(i, j) -= gain_times_cross_(i, j);
+          covariance_(i, j) -= gain_transposed_.col(i).dot(cross_covariance_.row(j).transpose());
         } else if (!consider(j)) {
-          covariance_(i, j) -= gain_times_cross_(j, i);
+          covariance_(i, j) -= gain_transposed_.col(j).dot(cross_covariance_.row(i).transpose());
         }
       }
     }
+    covariance_.template triangularView<Eigen::StrictlyUpper>() = covariance_.transpose();
   }
 
   bool hold_states_unpublished(const StateMask& hold, Scalar variance_bound) {
@@ -720,7 +722,6 @@ class Ukf {
   MeasurementVector measurement_deviation_ = MeasurementVector::Zero();
   CrossMatrix cross_covariance_ = CrossMatrix::Zero();
   Eigen::Matrix<Scalar, NZ, NX> gain_transposed_ = Eigen::Matrix<Scalar, NZ, NX>::Zero();
-  StateMatrix gain_times_cross_ = StateMatrix::Zero();  // K Pxz^T
   MeasurementVector gain_column_ = MeasurementVector::Zero();
   Eigen::LLT<MeasurementMatrix> innovation_llt_;
 
