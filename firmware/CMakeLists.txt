@@ -30,7 +30,7 @@ if(MU_TARGET_BUILD)
   # The same with the estimator's profiling probes: where the instructions of a step go.
   mu_add_firmware(mu_fw_profile target/replay_main.cpp target/profile_probes.cpp)
   target_link_libraries(mu_fw_profile PRIVATE mu_firmware_app_profiled mu_hal_replay mu_board_mps2)
-  # The ECU in real time on SysTick with its CAN bus as slcan over UART0: the product image.
+  # The ECU in real time on the board timer with its CAN bus as slcan over UART0: the product image.
   mu_add_firmware(mu_fw_slcan target/slcan_main.cpp)
   target_link_libraries(mu_fw_slcan PRIVATE mu_firmware_app mu_hal_slcan mu_board_mps2)
 endif()

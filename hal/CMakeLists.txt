@@ -41,7 +41,7 @@ if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_link_libraries(mu_hal_socketcan PRIVATE mu_warnings)
 endif()
 
-# The MPS2 board (QEMU mps2-an386/an500): SysTick, CMSDK UART, semihosting. Cross builds only.
+# The MPS2 board (QEMU mps2-an386/an500): timers, CMSDK UART, semihosting. Cross builds only.
 if(CMAKE_CROSSCOMPILING)
   add_subdirectory(board/mps2)
 endif()

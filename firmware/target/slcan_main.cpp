@@ -3,8 +3,9 @@
 // host (-chardev socket,... -serial chardev:...), into which tests/target/slcan_stream.py streams a
 // scenario log and from which it collects the ECU's frames.
 //
-// The main loop sleeps (WFI) until the next tick's release on the timer clock (SysTick wakes it every
-// millisecond), then runs one Ecu::tick; a late wake-up drops the grid points it passed (app/tick_schedule).
+// The main loop sleeps (WFI) until the next tick's release on the timer clock, woken at the release by a
+// one-shot timer interrupt (board/wakeup_timer), then runs one Ecu::tick; a late wake-up drops the grid
+// points it passed (app/tick_schedule).
 // Received bytes wait in the UART driver's interrupt-filled ring until the drain task reads them.
 
 #include <cstdint>
@@ -14,7 +15,7 @@
 #include "board/cmsdk_uart.hpp"
 #include "board/cycle_timer.hpp"
 #include "board/registers.hpp"
-#include "board/systick.hpp"
+#include "board/wakeup_timer.hpp"
 #include "hal/calibration_store.hpp"
 #include "hal/slcan_port.hpp"
 #include "target/static_object.hpp"
@@ -28,8 +29,6 @@ mu::target::StaticObject<mu::hal::SlcanPort> g_port;
 mu::target::StaticObject<mu::fw::Ecu> g_ecu;
 mu::est::Calibration<float> g_calibration;
 
-void wait_for_interrupt() { __asm volatile("wfi" ::: "memory"); }
-
 }  // namespace
 
 extern "C" int firmware_main() {
@@ -42,15 +41,13 @@ extern "C" int firmware_main() {
   uart.start(mu::board::kUart0, kBaudDivisor);
   auto& port = g_port.construct(uart, clock);
   auto& ecu = g_ecu.construct(port, clock, cycles, g_calibration);
-  mu::board::start_systick_wakeup();
+  mu::board::start_wakeup_timer();
 
   std::int64_t release_us = clock.now_us();
   for (;;) {
     const mu::fw::Release next = mu::fw::next_release(release_us, clock.now_us(), mu::fw::kTickUs);
     release_us = next.at_us;
-    while (clock.now_us() < release_us) {
-      wait_for_interrupt();
-    }
+    mu::board::sleep_until(clock, release_us);
     ecu.tick();
   }
 }

@@ -27,15 +27,16 @@ void _fini() {}
 void SysTick_Handler();
 void UART0RX_Handler();
 void UART0TX_Handler();
+void TIMER1_Handler();
 }
 
 namespace {
 
 using Handler = void (*)();
 
-// MPS2 external interrupts in use: UART0 RX = IRQ 0, UART0 TX = IRQ 1 (ecosystem.md 7.2). The table runs
-// to the last one used; an interrupt beyond it is never enabled.
-constexpr unsigned kExternalInterrupts = 2;
+// MPS2 external interrupts in use: UART0 RX = IRQ 0, UART0 TX = IRQ 1, timer 1 = IRQ 9 (ecosystem.md 7.2).
+// The table runs to the last one used; an interrupt beyond it is never enabled.
+constexpr unsigned kExternalInterrupts = 10;
 
 struct VectorTable {
   std::uint32_t* initial_stack_pointer;
@@ -83,6 +84,9 @@ __attribute__((section(".isr_vector"), used)) const VectorTable g_vector_table =
     {
         UART0RX_Handler,  // IRQ 0
         UART0TX_Handler,  // IRQ 1
+        Default_Handler,  // IRQ 2..8 (UART1, UART2, timer 0, ...): never enabled
+        Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+        TIMER1_Handler,  // IRQ 9
     },
 };
 
@@ -94,11 +98,12 @@ extern "C" void Reset_Handler() {
   mu::board::semihosting_exit(status);
 }
 
-// Empty by default. The UART driver (board/cmsdk_uart) overrides its two in the images that use it; the
-// SysTick interrupt only wakes the core from WFI (board/systick), so its handler stays empty.
+// Empty by default. The UART driver (board/cmsdk_uart) overrides its two and the wake-up timer
+// (board/wakeup_timer) its one in the images that use them; no image enables SysTick.
 extern "C" __attribute__((weak)) void SysTick_Handler() {}
 extern "C" __attribute__((weak)) void UART0RX_Handler() {}
 extern "C" __attribute__((weak)) void UART0TX_Handler() {}
+extern "C" __attribute__((weak)) void TIMER1_Handler() {}
 
 // An unexpected exception is a firmware defect: report it to the host when one is attached, then stop.
 extern "C" void Default_Handler() {
