@@ -6,10 +6,16 @@ time and records every frame the ECU sends back. The returned frames are checked
   * the session itself: every streamed frame answered, nothing malformed coming back (slcan_stream's status);
   * the contract: every frame decodes against the DBC with valid E2E (mu_decode --strict: CRC and counter
     sequence per frame), no unknown IDs;
+  * nothing the ECU sent is lost on the way: per output frame, the E2E counters run without a gap after
+    the first frame. The publisher advances a frame's counter for every frame it hands to the port,
+    also when the UART's TX ring has no room for it, so a counter gap is a frame lost between the ECU and
+    the host, whatever QEMU's pacing; mu_decode accepts a gap ("OkLost"), this test does not (a loss of a
+    whole counter cycle in a row would alias, and would show in the rates below);
   * the schedule is alive: each of the five output frames at no less than --min-rate of its nominal rate.
-    QEMU without -icount runs the core on the host's time, and its translation pauses and the byte-by-byte
-    UART hand-over make the ECU drop late ticks (by design: it skips, it does not bunch); the exact schedule
-    and the estimate are verified frame by frame in the deterministic replay HIL (target_hil.py).
+    This one does depend on QEMU's pacing: without -icount the core runs on the host's time, and ticks
+    that a loaded host delays by half a tick or more are dropped (by design: the ECU skips, it does not
+    bunch), each with the frames released on it. It is a floor, not the schedule: the exact schedule and
+    the estimate are verified frame by frame in the deterministic replay HIL (target_hil.py).
 The ECU's last MUE_RoadFriction is printed next to the host replay's of the same log. It is not a pass
 criterion: under QEMU's real time it differs from run to run (README, Known limits).
 """
@@ -27,6 +33,17 @@ CYCLES_MS = {"0x300": 10, "0x301": 20, "0x302": 20, "0x303": 20, "0x310": 100}
 def decode(decoder, path):
     result = subprocess.run([str(decoder), "--strict", str(path)], capture_output=True, text=True, check=False)
     return result.returncode, result.stdout.splitlines(), result.stderr.strip()
+
+
+def e2e_verdicts(lines):
+    """Per frame ID, how many frames got each E2E verdict (mu_decode: time, ID, name, verdict, signals)."""
+    verdicts = {}
+    for line in lines:
+        fields = line.split()
+        if len(fields) >= 4 and fields[1].startswith("0x"):
+            per_id = verdicts.setdefault(fields[1], {})
+            per_id[fields[3]] = per_id.get(fields[3], 0) + 1
+    return verdicts
 
 
 def last_road_friction(lines):
@@ -81,6 +98,12 @@ def main():
     match = re.search(r"(\d+) unknown IDs, (\d+) E2E errors", decoder_summary)
     if not match or match.group(1) != "0" or match.group(2) != "0":
         failures.append(f"returned frames with unknown IDs or E2E errors: {decoder_summary}")
+    # The first frame of each ID has no reference (OkInitial); from then on every counter must be the next.
+    for frame_id, verdicts in sorted(e2e_verdicts(lines).items()):
+        unexpected = {verdict: n for verdict, n in verdicts.items() if verdict not in ("Ok", "OkInitial")}
+        if unexpected or verdicts.get("OkInitial", 0) != 1:
+            failures.append(f"{frame_id}: frames lost or out of order between the ECU and the host "
+                            f"(E2E verdicts {verdicts})")
     for frame_id, cycle_ms in CYCLES_MS.items():
         count = sum(1 for line in lines if f" {frame_id} " in line)
         expected = streamed_seconds * 1000.0 / cycle_ms
