@@ -19,6 +19,7 @@ constexpr unsigned kTimer1Irq = 9u;
 constexpr std::uint32_t kCountsPerUs = kSysclkHz / 1'000'000u;
 
 void stop() { reg(kCtrl) = 0u; }
+bool running() { return (reg(kCtrl) & kEnable) != 0u; }
 
 // One interrupt `counts` SYSCLK periods from now (>= 1: a zero count would never fire). The timer would
 // reload and fire again on its period; the interrupt handler stops it first, which makes it one-shot.
@@ -61,13 +62,26 @@ void sleep_until(const TimerClock& clock, std::int64_t deadline_us) {
   // between still ends WFI (a pending interrupt wakes the core whatever PRIMASK says), where an unmasked
   // one would have its handler run in the gap and leave WFI to sleep through the deadline. Its handler
   // runs when the loop unmasks.
+  //
+  // The timer is armed once per deadline, not after every wake-up: the UART wakes the core once per byte,
+  // and under QEMU every register access takes the emulator's global lock, which its I/O thread holds
+  // while it hands over those bytes. It is armed again only when it expired short of the deadline (a
+  // deadline beyond the counter's range).
   disable_interrupts();
-  for (std::int64_t now_us = clock.now_us(); now_us < deadline_us; now_us = clock.now_us()) {
-    arm(counts_for(deadline_us - now_us));  // again after each early wake-up: it replaces the previous one
+  std::int64_t now_us = clock.now_us();
+  if (now_us < deadline_us) {
+    arm(counts_for(deadline_us - now_us));
+  }
+  while (now_us < deadline_us) {
     wait_for_interrupt();
     enable_interrupts();
     disable_interrupts();
+    now_us = clock.now_us();
+    if (now_us < deadline_us && !running()) {
+      arm(counts_for(deadline_us - now_us));
+    }
   }
+  stop();  // woken by another interrupt right at the deadline: no stray wake-up in the next sleep
   enable_interrupts();
 }
 
