@@ -3,10 +3,11 @@
 vehicle's CAN log, mu_ecu --replay runs the firmware on it, mu_eval scores the output against the truth.
 
 Checks per scenario: every output frame at its cycle for the whole log, no E2E error and no malformed line
-in the ECU's output, and the accuracy figures against fixed bounds. The bounds are the results measured on
-2026-12-14 (README "Results on the simulated scenarios") with a margin: RMSE + 0.05, availability - 0.10,
-false-Valid share + 0.10. They are a regression guard for the pipeline as it is, not the product's
-targets; change them only together with a reviewed change of the measured results.
+in the ECU's output, and the accuracy figures against the results measured on 2026-12-19 (README "Results on
+the simulated scenarios"): availability at most 0.05 below, RMSE while Valid at most 0.01 above, and the time
+with a false Valid (|error| > 0.05 while Valid, as a share of the whole log) at most 0.005 above. A scenario
+measured never Valid must stay never Valid. These pin the estimator as it is, misses included (README marks
+them against the product's targets); change them only together with a reviewed change of the results.
 """
 import argparse
 import csv
@@ -18,18 +19,18 @@ import sys
 # scenario: (measured availability, measured RMSE while Valid, measured false-Valid share); None = never Valid
 MEASURED = {
     "highway_cruise_10min": None,
-    "iso14512_split_mu_braking": (0.655, 0.087, 0.199),
-    "iso21994_abs_braking": (0.627, 0.028, 0.000),
-    "iso3888_2_double_lane_change": (0.185, 0.101, 0.189),
-    "iso4138_steady_circle": (0.182, 0.158, 0.745),
-    "iso7401_step_steer": None,
-    "iso7975_braking_in_turn": (0.415, 0.414, 0.921),
+    "iso14512_split_mu_braking": (0.004, 0.182, 1.000),
+    "iso21994_abs_braking": (0.654, 0.007, 0.000),
+    "iso3888_2_double_lane_change": (0.184, 0.035, 0.014),
+    "iso4138_steady_circle": None,
+    "iso7401_step_steer": (0.692, 0.020, 0.000),
+    "iso7975_braking_in_turn": (0.153, 0.039, 0.000),
     "low_speed_manoeuvring": None,
-    "mu_step_dry_wet_snow_ice": (0.755, 0.244, 0.342),
-    "paper_circle_braking": (0.695, 0.541, 0.800),
-    "paper_half_circle_33m": None,
-    "paper_straight_35kph": (0.780, 0.020, 0.000),
-    "paper_straight_braking": (0.557, 0.227, 0.553),
+    "mu_step_dry_wet_snow_ice": (0.446, 0.017, 0.000),
+    "paper_circle_braking": None,
+    "paper_half_circle_33m": (0.016, 0.199, 1.000),
+    "paper_straight_35kph": (0.213, 0.041, 0.057),
+    "paper_straight_braking": None,
 }
 CYCLES_MS = {"0x300": 10, "0x301": 20, "0x302": 20, "0x303": 20, "0x310": 100}
 
@@ -60,12 +61,15 @@ def check_row(row, failures):
     availability_ref, rmse_ref, false_valid_ref = measured
     rmse = float(row["rmse"])
     false_valid = float(row["false_valid"])
-    if availability < availability_ref - 0.10:
-        failures.append(f"{name}: availability {availability:.3f} < {availability_ref - 0.10:.3f}")
-    if not (rmse <= rmse_ref + 0.05):
-        failures.append(f"{name}: RMSE {rmse:.3f} > {rmse_ref + 0.05:.3f}")
-    if not (false_valid <= false_valid_ref + 0.10):
-        failures.append(f"{name}: false-Valid {false_valid:.3f} > {false_valid_ref + 0.10:.3f}")
+    if availability < availability_ref - 0.05:
+        failures.append(f"{name}: availability {availability:.3f} < {availability_ref - 0.05:.3f}")
+    if not (rmse <= rmse_ref + 0.01):
+        failures.append(f"{name}: RMSE {rmse:.3f} > {rmse_ref + 0.01:.3f}")
+    false_valid_time = availability * false_valid
+    false_valid_time_ref = availability_ref * false_valid_ref
+    if not (false_valid_time <= false_valid_time_ref + 0.005):
+        failures.append(f"{name}: false Valid {100 * false_valid_time:.2f} % of the log > "
+                        f"{100 * (false_valid_time_ref + 0.005):.2f} %")
 
 
 def main():

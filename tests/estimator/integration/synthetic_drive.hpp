@@ -1,6 +1,7 @@
 #pragma once
 // Consistent synthetic driving data for the estimator tests: a 3-DOF car whose tyre forces follow the
-// equal-ratio assumption exactly, F = mu_true * Fbar_MF(kappa, alpha, Fz), built from the estimator's
+// equal-ratio assumption exactly, F = mu_true * Fbar_MF(kappa, alpha, Fz) (less rolling resistance on
+// F_x, as in the estimator's force model), built from the estimator's
 // own tyre and vehicle equations (that is the point: the filter should then recover mu_true). The
 // longitudinal slip of every wheel is commanded directly (the wheel speed follows from it), the steer
 // angle is an input, and v_x, v_y, r are integrated with 1 ms Euler sub-steps in double.
@@ -17,8 +18,11 @@
 namespace mu::est::testing {
 
 struct DriveCommand {
-  double kappa = 0.0;        // longitudinal slip of every wheel [-]
+  double kappa = 0.0;        // longitudinal slip of the front wheels [-]
   double front_steer = 0.0;  // road-wheel angle [rad]
+  double rear_share = 1.0;   // rear slip = rear_share * kappa (brake or drive distribution)
+
+  double wheel_kappa(std::size_t wheel) const { return is_front(wheel) ? kappa : rear_share * kappa; }
 };
 
 class SyntheticDrive {
@@ -27,6 +31,8 @@ class SyntheticDrive {
       : calibration_(calibration), tyre_(calibration.tyre), mu_true_(mu_true), vx_(initial_speed) {}
 
   void set_mu(double mu_true) { mu_true_ = mu_true; }
+  // Report PT_WheelTorques too: the torque that gives each wheel its force and spin acceleration.
+  void report_wheel_torques(bool on) { report_torques_ = on; }
 
   // Advances 10 ms and returns what the sensors would report (exact, no noise).
   template <typename Scalar>
@@ -56,8 +62,10 @@ class SyntheticDrive {
                                                          wheel_steer_angle(command.front_steer, wheel));
       const double alpha = slip_angle(v);
       const TyreForces<double> fbar = normalised_forces(
-          tyre_, command.kappa, alpha, loads.normal_force[wheel], Normaliser::kMfOwnPeak, 1.0);
-      fx[wheel] = mu_true_ * fbar.fx;
+          tyre_, command.wheel_kappa(wheel), alpha, loads.normal_force[wheel], Normaliser::kMfOwnPeak, 1.0);
+      // The same net force as the estimator's model: the tyre's, less rolling resistance.
+      fx[wheel] = mu_true_ * fbar.fx - p.rolling_resistance * loads.normal_force[wheel];
+      wheel_force_x_[wheel] = fx[wheel];
       fy[wheel] = mu_true_ * fbar.fy;
     }
     const BodyAcceleration<double> tyres = body_acceleration(p, fx, fy, command.front_steer);
@@ -71,15 +79,26 @@ class SyntheticDrive {
   }
 
   template <typename Scalar>
-  EstimatorInputs<Scalar> inputs(const DriveCommand& command) const {
+  EstimatorInputs<Scalar> inputs(const DriveCommand& command) {
     const VehicleParams<double>& p = calibration_.vehicle;
     const BodyMotion<double> motion{vx_, vy_, r_};
     EstimatorInputs<Scalar> in;
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
       const PlaneVector<double> v = rotate_body_to_wheel(wheel_centre_velocity(p, motion, wheel),
                                                          wheel_steer_angle(command.front_steer, wheel));
-      in.wheel_speed[wheel] = {static_cast<Scalar>(v.x * (1.0 + command.kappa)), true};
+      const double speed = v.x * (1.0 + command.wheel_kappa(wheel));
+      in.wheel_speed[wheel] = {static_cast<Scalar>(speed), true};
+      // T = F_x R + J omega' (spin equation), omega' from this and the previous sample.
+      const double spin_accel =
+          has_previous_speed_ ? (speed - previous_speed_[wheel]) / (kDt * p.rolling_radius) : 0.0;
+      previous_speed_[wheel] = speed;
+      if (report_torques_) {
+        in.wheel_torque[wheel] = {
+            static_cast<Scalar>(wheel_force_x_[wheel] * p.rolling_radius + p.wheel_inertia * spin_accel),
+            true};
+      }
     }
+    has_previous_speed_ = true;
     in.long_accel = {static_cast<Scalar>(ax_), true};
     in.lat_accel = {static_cast<Scalar>(ay_), true};
     in.yaw_rate = {static_cast<Scalar>(r_), true};
@@ -97,6 +116,10 @@ class SyntheticDrive {
   double ax_ = 0.0;
   double ay_ = 0.0;
   double yaw_accel_ = 0.0;
+  PerWheel<double> wheel_force_x_{};
+  PerWheel<double> previous_speed_{};
+  bool has_previous_speed_ = false;
+  bool report_torques_ = false;
 };
 
 }  // namespace mu::est::testing
