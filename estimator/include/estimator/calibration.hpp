@@ -293,9 +293,8 @@ inline const char* to_string(CalibrationError error) {
       return "excitation thresholds: utilisation and speed positive, slip thresholds not negative, "
              "release fraction in (0, 1]";
     case CalibrationError::kStatus:
-      return "status: valid band width, mean NIS limit and NIS window must be positive, min informed time "
-             "not "
-             "negative";
+      return "status: valid band width, mean NIS limit and NIS window must be positive, "
+             "min informed time not negative";
     case CalibrationError::kInputLimits:
       return "input limits must be positive and frozen_steps at least 1";
     case CalibrationError::kTimeStep:

@@ -32,6 +32,13 @@ void symmetrise(Eigen::Matrix<Scalar, N, N>& matrix) {
   }
 }
 
+// Copies the lower triangle onto the upper one, for a symmetric matrix whose lower triangle alone was
+// computed (it reads only below the diagonal and writes only above it, so it is alias-free).
+template <typename Scalar, int N>
+void mirror_lower(Eigen::Matrix<Scalar, N, N>& matrix) {
+  matrix.template triangularView<Eigen::StrictlyUpper>() = matrix.transpose();
+}
+
 template <typename Scalar, int N>
 Scalar max_abs_diagonal(const Eigen::Matrix<Scalar, N, N>& matrix) {
   Scalar largest = Scalar(0);

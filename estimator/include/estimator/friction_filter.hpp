@@ -23,9 +23,8 @@
 // variance do not move, only its correlations). The coefficients are tied as one road's peak (see
 // tied_coefficients), so an unexcited one follows what the excited ones say about the road, with
 // its own deviation on top; the variance ceiling bounds what a long drive without excitation
-// accumulates. A run of gate rejections means the road
-// changed: the covariance is inflated back to its initial size (counted, rate-limited by the UKF), so
-// the filter re-converges.
+// accumulates. A run of gate rejections means the road changed: the covariance is inflated back to its
+// initial size (counted, rate-limited by the UKF), so the filter re-converges.
 
 #include <Eigen/Core>
 #include <cstdint>

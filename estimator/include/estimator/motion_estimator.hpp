@@ -195,6 +195,9 @@ class MotionEstimator {
     return estimate_;
   }
 
+  // Forget the motion (after a long gap in the inputs), keeping the configuration.
+  void reset() { *this = MotionEstimator(vehicle_, tuning_, rear_cornering_stiffness_); }
+
   const MotionEstimate<Scalar>& estimate() const { return estimate_; }
   Scalar accel_offset() const { return accel_offset_; }
 

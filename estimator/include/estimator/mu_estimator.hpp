@@ -234,8 +234,7 @@ class MuEstimator {
   void forget_stale_motion() {
     const Scalar gap = static_cast<Scalar>(++unusable_steps_) * calibration_.nominal_dt;
     if (gap > calibration_.motion.dead_reckoning_max_time) {
-      motion_ = MotionEstimator<Scalar>(calibration_.vehicle, calibration_.motion,
-                                        rear_axle_cornering_stiffness(calibration_, tyre_));
+      motion_.reset();
     }
   }
 

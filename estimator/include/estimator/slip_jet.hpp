@@ -82,16 +82,8 @@ constexpr SlipJet<Scalar> operator/(const SlipJet<Scalar>& a, Scalar b) {
   return {a.value / b, a.d_kappa / b, a.d_alpha / b};
 }
 template <typename Scalar>
-constexpr SlipJet<Scalar> operator/(Scalar a, const SlipJet<Scalar>& b) {
-  return SlipJet<Scalar>(a) / b;
-}
-template <typename Scalar>
 constexpr bool operator<(const SlipJet<Scalar>& a, const SlipJet<Scalar>& b) {
   return a.value < b.value;
-}
-template <typename Scalar>
-constexpr bool operator>(const SlipJet<Scalar>& a, const SlipJet<Scalar>& b) {
-  return b.value < a.value;
 }
 
 // The value of a plain scalar or of a jet, for decisions that only look at the value.
@@ -132,10 +124,6 @@ SlipJet<Scalar> atan2(const SlipJet<Scalar>& y, const SlipJet<Scalar>& x) {
 template <typename Scalar>
 SlipJet<Scalar> abs(const SlipJet<Scalar>& x) {
   return x.value < Scalar(0) ? -x : x;
-}
-template <typename Scalar>
-constexpr SlipJet<Scalar> sign(const SlipJet<Scalar>& x) {
-  return SlipJet<Scalar>(sign(x.value));
 }
 
 }  // namespace math

@@ -540,8 +540,7 @@ class Ukf {
       innovation_covariance_.template triangularView<Eigen::Lower>() +=
           (covariance_weight(k) * measurement_deviation_).lazyProduct(measurement_deviation_.transpose());
     }
-    innovation_covariance_.template triangularView<Eigen::StrictlyUpper>() =
-        innovation_covariance_.transpose();
+    mirror_lower(innovation_covariance_);
     for (std::size_t j = 0; j < n; ++j) {
       measurement_deviation_ = predicted_measurements_[1u + j] - predicted_measurements_[1u + n + j];
       cross_covariance_.noalias() += weights_.other * sigma_offsets_.col(static_cast<Eigen::Index>(j)) *
@@ -628,7 +627,7 @@ class Ukf {
         }
       }
     }
-    covariance_.template triangularView<Eigen::StrictlyUpper>() = covariance_.transpose();
+    mirror_lower(covariance_);
   }
 
   bool hold_states_unpublished(const StateMask& hold, Scalar variance_bound) {

@@ -43,15 +43,27 @@ PlaneVector<Scalar> wheel_centre_velocity(const VehicleParams<Scalar>& params,
   return velocity;
 }
 
-// x along the wheel heading (v_cx), y to the wheel's left (v_cy).
+// The rotation from body axes into a wheel's frame: x along the wheel heading (v_cx), y to the wheel's
+// left (v_cy). Its cosine and sine are evaluated once for everything a step rotates by that angle.
+template <typename Scalar>
+struct SteerRotation {
+  explicit SteerRotation(Scalar steer_angle)
+      : cos_steer(math::cos(steer_angle)), sin_steer(math::sin(steer_angle)) {}
+
+  PlaneVector<Scalar> body_to_wheel(PlaneVector<Scalar> body) const {
+    PlaneVector<Scalar> wheel_frame;
+    wheel_frame.x = body.x * cos_steer + body.y * sin_steer;
+    wheel_frame.y = -body.x * sin_steer + body.y * cos_steer;
+    return wheel_frame;
+  }
+
+  Scalar cos_steer;
+  Scalar sin_steer;
+};
+
 template <typename Scalar>
 PlaneVector<Scalar> rotate_body_to_wheel(PlaneVector<Scalar> body, Scalar steer_angle) {
-  const Scalar c = math::cos(steer_angle);
-  const Scalar s = math::sin(steer_angle);
-  PlaneVector<Scalar> wheel_frame;
-  wheel_frame.x = body.x * c + body.y * s;
-  wheel_frame.y = -body.x * s + body.y * c;
-  return wheel_frame;
+  return SteerRotation<Scalar>(steer_angle).body_to_wheel(body);
 }
 
 // alpha = -atan(v_cy / |v_cx|): forward this is delta - atan(v_Y / v_X) of method.md section 5; with
@@ -143,7 +155,7 @@ struct SlipSensitivity {
 
 template <typename Scalar>
 SlipSensitivity<Scalar> slip_sensitivity(Scalar circumferential_speed, PlaneVector<Scalar> wheel_velocity,
-                                         Scalar steer_angle, Scalar speed_floor) {
+                                         const SteerRotation<Scalar>& rotation, Scalar speed_floor) {
   const Scalar u = wheel_velocity.x;
   const Scalar speed_squared = u * u + wheel_velocity.y * wheel_velocity.y;
   SlipSensitivity<Scalar> s;
@@ -153,8 +165,8 @@ SlipSensitivity<Scalar> slip_sensitivity(Scalar circumferential_speed, PlaneVect
   const Scalar kappa_per_u = -math::sign(u) * circumferential_speed / (u * u);
   const Scalar alpha_per_u = math::sign(u) * wheel_velocity.y / speed_squared;
   const Scalar alpha_per_v = -math::abs(u) / speed_squared;
-  const Scalar c = math::cos(steer_angle);
-  const Scalar sn = math::sin(steer_angle);
+  const Scalar c = rotation.cos_steer;
+  const Scalar sn = rotation.sin_steer;
   s.kappa_per_long_velocity = kappa_per_u * c;
   s.kappa_per_lat_velocity = kappa_per_u * sn;
   s.alpha_per_long_velocity = alpha_per_u * c - alpha_per_v * sn;
@@ -195,8 +207,8 @@ WheelSlips<Scalar> compute_wheel_slips(const VehicleParams<Scalar>& params, cons
     return slips;
   }
   for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
-    const PlaneVector<Scalar> velocity = rotate_body_to_wheel(wheel_centre_velocity(params, motion, wheel),
-                                                              wheel_steer_angle(front_steer_angle, wheel));
+    const SteerRotation<Scalar> rotation(wheel_steer_angle(front_steer_angle, wheel));
+    const PlaneVector<Scalar> velocity = rotation.body_to_wheel(wheel_centre_velocity(params, motion, wheel));
     slips.wheel_velocity[wheel] = velocity;
     const bool rolling = !low_speed && math::abs(velocity.x) >= params.slip_speed_floor;
     if (!rolling) {
@@ -209,8 +221,7 @@ WheelSlips<Scalar> compute_wheel_slips(const VehicleParams<Scalar>& params, cons
       continue;
     }
     slips.slip_ratio[wheel] = slip_ratio(speed.value, velocity.x, params.slip_speed_floor);
-    slips.sensitivity[wheel] = slip_sensitivity(
-        speed.value, velocity, wheel_steer_angle(front_steer_angle, wheel), params.slip_speed_floor);
+    slips.sensitivity[wheel] = slip_sensitivity(speed.value, velocity, rotation, params.slip_speed_floor);
     const KienckeSlip<Scalar> kiencke = kiencke_slip(speed.value, velocity, params.slip_speed_floor);
     slips.kiencke_long[wheel] = kiencke.longitudinal;
     slips.kiencke_lat[wheel] = kiencke.lateral;
