@@ -34,6 +34,8 @@ class Ecu final : private TaskRunner {
   void tick();
 
   const EcuDiagnostics& diagnostics() const { return diagnostics_; }
+  // The estimator and its internals, read-only, for host diagnosis (mu_ecu --trace).
+  const est::MuEstimator<float>& estimator() const { return estimator_; }
 
  private:
   void run_task(std::size_t index, std::int64_t now_us) override;

@@ -11,7 +11,7 @@ namespace mu::host {
 const char* const kUsage =
     "usage: mu_ecu --can IFACE [--duration SECONDS] [--rt-priority N] [--calib FILE] [--quiet]\n"
     "       mu_ecu --replay IN.log --out OUT.log [--tx-interface NAME] [--tick-jitter US [--seed N]]\n"
-    "              [--calib FILE] [--quiet]\n"
+    "              [--trace TRACE.csv] [--calib FILE] [--quiet]\n"
     "  --can IFACE        run live on a SocketCAN interface (e.g. vcan0, can0), 1 ms tick\n"
     "  --duration SECONDS live only: stop after this long (default: run until SIGINT/SIGTERM)\n"
     "  --rt-priority N    live only: run under SCHED_FIFO priority N (1..99) with memory locked\n"
@@ -21,6 +21,8 @@ const char* const kUsage =
     "  --tick-jitter US   replay only: run each 1 ms tick up to US microseconds (0..999) late, at random, "
     "as\n"
     "                     a loaded real-time target does; --seed N (default 1) picks the sequence\n"
+    "  --trace TRACE.csv  replay only: one CSV row per estimator step with its internal signals (v_x, v_y,\n"
+    "                     slips, loads, filter states and standard deviations) for diagnosis\n"
     "  --calib FILE       calibration file (format mu_ecu-calibration-1); default: compiled-in\n"
     "  --quiet            no status line per second on stderr\n"
     "exit status: 0 done, 1 a file, interface or calibration could not be used, 2 bad command line\n";
@@ -136,6 +138,9 @@ class Parser {
     if (word == "--calib") {
       return value(word, out.calibration_path);
     }
+    if (word == "--trace") {
+      return value(word, out.trace_path);
+    }
     if (word == "--tx-interface") {
       return value(word, out.tx_interface);
     }
@@ -196,7 +201,7 @@ class Parser {
     }
     if (live) {
       out.mode = Mode::kLive;
-      for (const char* option : {"--out", "--tx-interface", "--tick-jitter", "--seed"}) {
+      for (const char* option : {"--out", "--tx-interface", "--tick-jitter", "--seed", "--trace"}) {
         if (given(option)) {
           return fail(std::string(option) + " is for --replay only");
         }

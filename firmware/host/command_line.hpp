@@ -13,6 +13,7 @@ struct Options {
   std::string can_interface;          // --can
   std::string replay_path;            // --replay
   std::string out_path;               // --out
+  std::string trace_path;             // --trace (replay): estimator internals per step; empty: none
   std::string calibration_path;       // --calib; empty: the compiled-in calibration
   std::string tx_interface = "can0";  // --tx-interface: interface name on the output log's lines
   bool quiet = false;                 // --quiet: no status line per second

@@ -11,6 +11,7 @@
 #include "app/replay_driver.hpp"
 #include "hal/stdio_stream.hpp"
 #include "status_line.hpp"
+#include "trace_writer.hpp"
 
 namespace mu::host {
 namespace {
@@ -85,7 +86,9 @@ class RecordingSink final : public hal::ByteSink {
 // Closes on every path out of the session.
 class File {
  public:
-  File(const std::string& path, const char* mode) : file_(std::fopen(path.c_str(), mode)) {}
+  // An empty path opens nothing (get() is nullptr).
+  File(const std::string& path, const char* mode)
+      : file_(path.empty() ? nullptr : std::fopen(path.c_str(), mode)) {}
   ~File() {
     if (file_ != nullptr) {
       static_cast<void>(std::fclose(file_));
@@ -133,7 +136,7 @@ void print_summary(const ReplaySummary& summary, double wall_seconds) {
 
 ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::DiagnosticSink* diagnostics,
                          const est::Calibration<float>& calibration, const hal::ReplayOptions& options,
-                         const ReplayStatus& status, const TickJitter& jitter) {
+                         const ReplayStatus& status, const TickJitter& jitter, const StepObserver& observer) {
   hal::ReplayPort port(input, output, diagnostics, options);
   const hal::VirtualCycleCounter cycles(port.clock());
   fw::Ecu ecu(port, port.clock(), cycles, calibration);
@@ -141,9 +144,14 @@ ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::
   summary.has_records = port.has_records();
   summary.start_us = port.start_us();
   std::int64_t next_status_us = port.start_us() + fw::kStatusPeriodUs;
+  std::uint32_t steps_seen = 0;
   const auto tick = [&] {
     ecu.tick();
     ++summary.ticks;
+    if (observer && ecu.diagnostics().estimator_steps != steps_seen) {
+      steps_seen = ecu.diagnostics().estimator_steps;
+      observer(port.clock().now_us(), ecu);
+    }
     if (status && port.clock().now_us() >= next_status_us) {
       status(port.clock().now_us() - port.start_us(), ecu.diagnostics(), port);
       next_status_us += fw::kStatusPeriodUs;
@@ -174,6 +182,19 @@ int run_replay_session(const Options& options, const est::Calibration<float>& ca
   if (output.get() == nullptr) {
     return fail("cannot write output log", options.out_path, errno);
   }
+  const bool tracing = !options.trace_path.empty();
+  File trace(options.trace_path, "w");  // no file (nullptr) without --trace
+  if (tracing && trace.get() == nullptr) {
+    return fail("cannot write trace", options.trace_path, errno);
+  }
+  TraceWriter trace_writer(trace.get());
+  bool trace_ok = !tracing || trace_writer.write_header();
+  StepObserver observer;
+  if (tracing) {
+    observer = [&](std::int64_t now_us, const fw::Ecu& ecu) {
+      trace_ok = trace_ok && trace_writer.write_step(now_us, ecu.estimator());
+    };
+  }
   RecordingSource source(input.get());
   RecordingSink sink(output.get());
   MalformedLineReporter reporter(options.replay_path);
@@ -184,7 +205,7 @@ int run_replay_session(const Options& options, const est::Calibration<float>& ca
   const auto wall_start = std::chrono::steady_clock::now();
   const TickJitter jitter{options.tick_jitter_us, options.seed};
   const ReplaySummary summary =
-      replay_log(source, sink, &reporter, calibration, replay_options, status, jitter);
+      replay_log(source, sink, &reporter, calibration, replay_options, status, jitter, observer);
   const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall_start;
 
   if (source.error() != 0) {
@@ -201,6 +222,13 @@ int run_replay_session(const Options& options, const est::Calibration<float>& ca
   errno = 0;
   if (!output.close()) {
     return fail("cannot write output log", options.out_path, errno != 0 ? errno : EIO);
+  }
+  if (tracing && !trace_ok) {
+    return fail("cannot write trace", options.trace_path, trace_writer.error());
+  }
+  errno = 0;
+  if (tracing && !trace.close()) {
+    return fail("cannot write trace", options.trace_path, errno != 0 ? errno : EIO);
   }
   print_summary(summary, wall.count());
   return 0;

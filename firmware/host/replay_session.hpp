@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "app/diagnostics.hpp"
+#include "app/ecu.hpp"
 #include "app/tick_schedule.hpp"
 #include "command_line.hpp"
 #include "estimator/calibration.hpp"
@@ -38,9 +39,13 @@ struct TickJitter {
   std::uint32_t seed = 1;
 };
 
+// Called after every tick in which the estimator ran, with the virtual time (mu_ecu --trace).
+using StepObserver = std::function<void(std::int64_t now_us, const fw::Ecu&)>;
+
 ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::DiagnosticSink* diagnostics,
                          const est::Calibration<float>& calibration, const hal::ReplayOptions& options,
-                         const ReplayStatus& status, const TickJitter& jitter = TickJitter{});
+                         const ReplayStatus& status, const TickJitter& jitter = TickJitter{},
+                         const StepObserver& observer = StepObserver{});
 
 // `mu_ecu --replay`: files, messages on stderr, exit status (0, or 1 for an unusable file).
 int run_replay_session(const Options& options, const est::Calibration<float>& calibration);

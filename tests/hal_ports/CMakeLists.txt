@@ -50,6 +50,15 @@ if(TARGET mu_ecu)
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/replay_twice -P ${CMAKE_CURRENT_SOURCE_DIR}/replay_twice.cmake)
   set_tests_properties(hal.mu_ecu_replay_identical_output PROPERTIES FIXTURES_REQUIRED hal_scenario_log TIMEOUT 300)
 
+  # mu_ecu --trace on the scenario, lined up with the plant's truth by the diagnosis script.
+  add_test(NAME hal.mu_ecu_trace_vs_truth
+    COMMAND sh -c "$<TARGET_FILE:mu_ecu> --quiet --replay ${scenario_log} --out ${scenario_dir}/traced.log \
+                   --trace ${scenario_dir}/trace.csv && \
+                   python3 ${PROJECT_SOURCE_DIR}/host_sim/eval_tools/trace_vs_truth.py ${scenario_dir}/trace.csv \
+                   ${scenario_dir}/iso7975_braking_in_turn_consistent_truth.csv --step 2")
+  set_tests_properties(hal.mu_ecu_trace_vs_truth PROPERTIES FIXTURES_REQUIRED hal_scenario_log TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "\n +6\\.[0-9]+ (Valid|Converging|NotExcited) ")
+
   # hal_mu_ecu_cli(<name> EXIT <n> ARGS <args...> [STDERR <regex>] [REJECT <regex>] [STDOUT <regex>])
   set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
@@ -89,6 +98,11 @@ if(TARGET mu_ecu)
     STDERR "mu_ecu: cannot write output log '/nonexistent_dir/out.log': No such file or directory\n")
   hal_mu_ecu_cli(output_device_full EXIT 1 ARGS --quiet --replay ${data}/malformed.log --out /dev/full
     STDERR "mu_ecu: cannot write output log '/dev/full': No space left on device\n")
+  hal_mu_ecu_cli(unwritable_trace EXIT 1 ARGS --replay ${data}/malformed.log --out ${out}/t.log
+    --trace /nonexistent_dir/t.csv
+    STDERR "mu_ecu: cannot write trace '/nonexistent_dir/t.csv': No such file or directory\n")
+  hal_mu_ecu_cli(trace_device_full EXIT 1 ARGS --quiet --replay ${data}/malformed.log --out ${out}/t.log --trace /dev/full
+    STDERR "mu_ecu: cannot write trace '/dev/full': No space left on device\n")
   hal_mu_ecu_cli(missing_calibration EXIT 1 ARGS --calib ${data}/no_such.json --replay ${data}/malformed.log --out ${out}/c.log
     STDERR "mu_ecu: calibration refused: [^\n]*no_such.json")
   hal_mu_ecu_cli(calibration_syntax_error EXIT 1 ARGS --calib ${data}/broken_syntax.json --replay ${data}/malformed.log

@@ -48,6 +48,8 @@ TEST(hal, CommandLineReplayMode) {
   EXPECT_FALSE(p.options.quiet);
   EXPECT_EQ(p.options.rt_priority, 0);
   EXPECT_EQ(parse({"--replay", "a", "--out", "b", "--tx-interface", "vcan0"}).options.tx_interface, "vcan0");
+  EXPECT_TRUE(p.options.trace_path.empty());
+  EXPECT_EQ(parse({"--replay", "a", "--out", "b", "--trace", "t.csv"}).options.trace_path, "t.csv");
 }
 
 TEST(hal, CommandLineHelp) {
@@ -65,6 +67,7 @@ TEST(hal, CommandLineRefusals) {
       {{"--can", "a_name_of_16_chr"},
        "--can: \"a_name_of_16_chr\" is not an interface name (1 to 15 characters)"},
       {{"--can", "vcan0", "--out", "y"}, "--out is for --replay only"},
+      {{"--can", "vcan0", "--trace", "t.csv"}, "--trace is for --replay only"},
       {{"--replay", "x", "--out", "y", "--duration", "3"}, "--duration is for --can only"},
       {{"--can", "vcan0", "--duration", "0"}, "--duration: \"0\" is not a positive number of seconds"},
       {{"--can", "vcan0", "--duration", "-1"}, "--duration: \"-1\" is not a positive number of seconds"},

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -15,6 +17,7 @@
 #include "hal/candump_log.hpp"
 #include "hal_test_support.hpp"
 #include "replay_session.hpp"
+#include "trace_writer.hpp"
 
 namespace mu::host {
 namespace {
@@ -136,6 +139,67 @@ TEST_F(ReplayPipeline, StatusIsReportedOncePerSecondOfLogTime) {
   for (std::size_t i = 0; i < status_times_->size(); ++i) {
     EXPECT_EQ((*status_times_)[i], static_cast<std::int64_t>(i + 1) * 1000000);
   }
+}
+
+// mu_ecu --trace: one row per estimator step, at the estimator's 10 ms cycle, every row as wide as the
+// header, and the pre-estimated speed of a car driving forward in it.
+TEST_F(ReplayPipeline, TraceHasOneRowPerEstimatorStepOnItsCycle) {
+  std::FILE* file = std::tmpfile();
+  ASSERT_NE(file, nullptr);
+  TraceWriter trace(file);
+  ASSERT_TRUE(trace.write_header());
+  std::vector<std::int64_t> times;
+  bool written = true;
+  hal::MemoryByteSource source(log_->data(), log_->size());
+  hal::test::StringSink sink;
+  const ReplaySummary summary =
+      replay_log(source, sink, nullptr, est::Calibration<float>{}, hal::ReplayOptions{}, {}, TickJitter{},
+                 [&](std::int64_t now_us, const fw::Ecu& ecu) {
+                   times.push_back(now_us);
+                   written = written && trace.write_step(now_us, ecu.estimator());
+                 });
+  ASSERT_TRUE(written);
+  EXPECT_EQ(sink.text, *output_);  // observing changes nothing
+  ASSERT_EQ(times.size(), summary.diagnostics.estimator_steps);
+  for (std::size_t i = 1; i < times.size(); ++i) {
+    ASSERT_EQ(times[i] - times[i - 1], 10000) << "step " << i;
+  }
+
+  std::rewind(file);
+  std::string text;
+  char buffer[4096];
+  for (std::size_t n = 0; (n = std::fread(buffer, 1, sizeof buffer, file)) > 0;) {
+    text.append(buffer, n);
+  }
+  std::fclose(file);
+  std::istringstream lines(text);
+  std::string header;
+  ASSERT_TRUE(std::getline(lines, header));
+  const auto columns = [](const std::string& line) { return std::count(line.begin(), line.end(), ',') + 1; };
+  const auto vx_column = [&] {
+    std::istringstream fields(header);
+    std::string name;
+    for (int i = 0; std::getline(fields, name, ','); ++i) {
+      if (name == "vx") {
+        return i;
+      }
+    }
+    return -1;
+  }();
+  ASSERT_GE(vx_column, 0);
+  std::size_t rows = 0;
+  double fastest = 0.0;
+  for (std::string line; std::getline(lines, line); ++rows) {
+    ASSERT_EQ(columns(line), columns(header)) << line;
+    std::istringstream fields(line);
+    std::string field;
+    for (int i = 0; i <= vx_column; ++i) {
+      std::getline(fields, field, ',');
+    }
+    fastest = std::max(fastest, std::stod(field));
+  }
+  EXPECT_EQ(rows, times.size());
+  EXPECT_GT(fastest, 5.0);  // the braking-in-turn scenario starts well above 5 m/s
 }
 
 }  // namespace

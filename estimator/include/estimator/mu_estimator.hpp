@@ -149,6 +149,7 @@ class MuEstimator {
 
   const EstimatorOutput<Scalar>& output() const { return output_; }
   const Filter& friction_filter() const { return friction_; }
+  const MotionEstimator<Scalar>& motion() const { return motion_; }
 
  private:
   // A first-order low-pass derivative, valid from the second valid sample on.
