@@ -40,7 +40,10 @@ bool TraceWriter::write_header() {
   for (const char* name : {"kappa", "alpha", "Fz", "mu_x", "mu_y", "sd_mu_x", "sd_mu_y"}) {
     ok = ok && print_per_wheel(file_, name);
   }
-  return noted(ok && std::fprintf(file_, ",dvx,dvy,sd_dvx,sd_dvy\n") > 0);
+  return noted(ok && std::fprintf(file_,
+                                  ",dvx,dvy,sd_dvx,sd_dvy,innovation_ax,innovation_ay,innovation_yaw,"
+                                  "innovation_Fx_FL,innovation_Fx_FR,"
+                                  "innovation_Fx_RL,innovation_Fx_RR\n") > 0);
 }
 
 bool TraceWriter::write_step(std::int64_t time_us, const est::MuEstimator<float>& estimator) {
@@ -70,10 +73,14 @@ bool TraceWriter::write_step(std::int64_t time_us, const est::MuEstimator<float>
            std::fprintf(file_, ",%.5f", sd(block == 0 ? est::mu_x_index(wheel) : est::mu_y_index(wheel))) > 0;
     }
   }
-  return noted(ok && std::fprintf(file_, ",%.5f,%.5f,%.5f,%.5f\n",
-                                  static_cast<double>(x(est::kLongVelocityErrorIndex)),
-                                  static_cast<double>(x(est::kLatVelocityErrorIndex)),
-                                  sd(est::kLongVelocityErrorIndex), sd(est::kLatVelocityErrorIndex)) > 0);
+  ok = ok && std::fprintf(file_, ",%.5f,%.5f,%.5f,%.5f", static_cast<double>(x(est::kLongVelocityErrorIndex)),
+                          static_cast<double>(x(est::kLatVelocityErrorIndex)),
+                          sd(est::kLongVelocityErrorIndex), sd(est::kLatVelocityErrorIndex)) > 0;
+  // The last update's innovations z - h(x) per measurement row (0 for rows that took no part).
+  for (int row = 0; row < est::kFrictionMeasurements; ++row) {
+    ok = ok && std::fprintf(file_, ",%.4g", static_cast<double>(ukf.innovation()(row))) > 0;
+  }
+  return noted(ok && std::fputc('\n', file_) != EOF);
 }
 
 }  // namespace mu::host

@@ -23,9 +23,9 @@ using Json = nlohmann::ordered_json;  // keeps the schema's order in the written
 
 // The loader must know every field. The sizes (LP64 layout) trip when Calibration gains or loses one:
 // then add it to or remove it from visit_calibration, and update the size here.
-static_assert(sizeof(est::Calibration<double>) == 640,
+static_assert(sizeof(est::Calibration<double>) == 688,
               "est::Calibration<double> changed: update visit_calibration in calibration_json.cpp");
-static_assert(sizeof(est::Calibration<float>) == 320,
+static_assert(sizeof(est::Calibration<float>) == 344,
               "est::Calibration<float> changed: update visit_calibration in calibration_json.cpp");
 
 // ---------------------------------------------------------------------------------------------- units
@@ -49,13 +49,12 @@ constexpr Unit kNewton{"N", "kN", 1.0e3L};
 constexpr Unit kMetrePerSecond{"m/s", "km/h", 1000.0L / 3600.0L};
 constexpr Unit kMetrePerSecondSquared{"m/s^2", "g", kStandardGravity};
 constexpr Unit kMetrePerSecondPerRootSecond{"m/s/sqrt(s)", nullptr, 0.0L};
+constexpr Unit kMetrePerSecondSquaredPerRootSecond{"m/s^2/sqrt(s)", nullptr, 0.0L};
 constexpr Unit kRadian{"rad", "deg", kPerDegree};
 constexpr Unit kRadianPerSecond{"rad/s", "deg/s", kPerDegree};
 constexpr Unit kRadianPerSecondSquared{"rad/s^2", "deg/s^2", kPerDegree};
 constexpr Unit kSecond{"s", "ms", 1.0e-3L};
 constexpr Unit kHertz{"Hz", nullptr, 0.0L};
-constexpr Unit kPerSecond{"1/s", nullptr, 0.0L};
-constexpr Unit kPerSecondSquared{"1/s^2", nullptr, 0.0L};
 
 // Factor from `written` to the canonical unit; false when `written` is not accepted for `unit`.
 bool conversion_factor(const Unit& unit, const std::string& written, long double& factor) {
@@ -216,8 +215,10 @@ void visit_calibration(Visitor& root, Cal& c) {
     auto& m = c.motion;
     s.physical("dt_min", m.dt_min, kSecond, kPositive);
     s.physical("dt_max", m.dt_max, kSecond, kPositive);
-    s.physical("wheel_correction_gain", m.wheel_correction_gain, kPerSecond, kPositive);
-    s.physical("accel_offset_gain", m.accel_offset_gain, kPerSecondSquared, kNonNegative);
+    s.physical("accel_noise_density", m.accel_noise_density, kMetrePerSecondPerRootSecond, kPositive);
+    s.physical("accel_offset_drift", m.accel_offset_drift, kMetrePerSecondSquaredPerRootSecond, kNonNegative);
+    s.physical("reference_noise", m.reference_noise, kMetrePerSecond, kPositive);
+    s.physical("initial_accel_offset_sd", m.initial_accel_offset_sd, kMetrePerSecondSquared, kPositive);
     s.physical("accel_offset_limit", m.accel_offset_limit, kMetrePerSecondSquared, kNonNegative);
     s.physical("max_correction_rate", m.max_correction_rate, kMetrePerSecondSquared, kPositive);
     s.physical("slip_bridge_rate", m.slip_bridge_rate, kMetrePerSecondSquared, kNonNegative);
@@ -228,6 +229,7 @@ void visit_calibration(Visitor& root, Cal& c) {
     s.physical("max_front_steer_angle", m.max_front_steer_angle, kRadian, kBelowRightAngle);
     s.physical("dead_reckoning_max_time", m.dead_reckoning_max_time, kSecond, kNonNegative);
     s.physical("lateral_leak_time", m.lateral_leak_time, kSecond, kPositive);
+    s.physical("ins_lat_velocity_sd", m.ins_lat_velocity_sd, kMetrePerSecond, kPositive);
   });
   root.section("tyre", [&c](auto& s) {
     s.choice("set", c.tyre, kTyreSets);
@@ -258,6 +260,9 @@ void visit_calibration(Visitor& root, Cal& c) {
     s.physical("lat_velocity_error_sd", f.lat_velocity_error_sd, kMetrePerSecond, kPositive);
     s.physical("long_velocity_drift", f.long_velocity_drift, kMetrePerSecondPerRootSecond, kPositive);
     s.physical("lat_velocity_drift", f.lat_velocity_drift, kMetrePerSecondPerRootSecond, kPositive);
+    s.physical("velocity_error_floor", f.velocity_error_floor, kMetrePerSecond, kPositive);
+    s.plain("long_velocity_error_rel", f.long_velocity_error_rel, kNonNegative);
+    s.plain("lat_velocity_error_rel", f.lat_velocity_error_rel, kNonNegative);
     s.physical("accel_noise", f.accel_noise, kMetrePerSecondSquared, kPositive);
     s.physical("yaw_accel_noise", f.yaw_accel_noise, kRadianPerSecondSquared, kPositive);
     s.physical("wheel_force_noise", f.wheel_force_noise, kNewton, kPositive);

@@ -10,7 +10,7 @@
 namespace mu::test {
 
 // The comparison must name every field; the size (LP64 layout) trips when Calibration gains or loses one.
-static_assert(sizeof(est::Calibration<double>) == 640, "Calibration changed: update compare_calibrations");
+static_assert(sizeof(est::Calibration<double>) == 688, "Calibration changed: update compare_calibrations");
 
 struct FieldComparison {
   std::size_t compared = 0;
@@ -47,8 +47,10 @@ FieldComparison compare_calibrations(const est::Calibration<Scalar>& a, const es
   MU_COMPARE_FIELD(vehicle.low_speed_exit_above);
   MU_COMPARE_FIELD(motion.dt_min);
   MU_COMPARE_FIELD(motion.dt_max);
-  MU_COMPARE_FIELD(motion.wheel_correction_gain);
-  MU_COMPARE_FIELD(motion.accel_offset_gain);
+  MU_COMPARE_FIELD(motion.accel_noise_density);
+  MU_COMPARE_FIELD(motion.accel_offset_drift);
+  MU_COMPARE_FIELD(motion.reference_noise);
+  MU_COMPARE_FIELD(motion.initial_accel_offset_sd);
   MU_COMPARE_FIELD(motion.accel_offset_limit);
   MU_COMPARE_FIELD(motion.max_correction_rate);
   MU_COMPARE_FIELD(motion.slip_bridge_rate);
@@ -59,6 +61,7 @@ FieldComparison compare_calibrations(const est::Calibration<Scalar>& a, const es
   MU_COMPARE_FIELD(motion.max_front_steer_angle);
   MU_COMPARE_FIELD(motion.dead_reckoning_max_time);
   MU_COMPARE_FIELD(motion.lateral_leak_time);
+  MU_COMPARE_FIELD(motion.ins_lat_velocity_sd);
   MU_COMPARE_FIELD(tyre);
   MU_COMPARE_FIELD(normaliser);
   MU_COMPARE_FIELD(typical_roads);
@@ -82,6 +85,9 @@ FieldComparison compare_calibrations(const est::Calibration<Scalar>& a, const es
   MU_COMPARE_FIELD(filter.lat_velocity_error_sd);
   MU_COMPARE_FIELD(filter.long_velocity_drift);
   MU_COMPARE_FIELD(filter.lat_velocity_drift);
+  MU_COMPARE_FIELD(filter.velocity_error_floor);
+  MU_COMPARE_FIELD(filter.long_velocity_error_rel);
+  MU_COMPARE_FIELD(filter.lat_velocity_error_rel);
   MU_COMPARE_FIELD(status.max_mean_nis);
   MU_COMPARE_FIELD(status.nis_window_time);
   MU_COMPARE_FIELD(filter.accel_noise);
@@ -149,8 +155,10 @@ est::Calibration<Scalar> every_field_changed() {
   c.vehicle.low_speed_exit_above = S(2) / S(0.9);
   c.motion.dt_min = S(0.002);
   c.motion.dt_max = S(0.05);
-  c.motion.wheel_correction_gain = S(1.5);
-  c.motion.accel_offset_gain = S(0.2);
+  c.motion.accel_noise_density = S(0.03);
+  c.motion.accel_offset_drift = S(0.004);
+  c.motion.reference_noise = S(0.04);
+  c.motion.initial_accel_offset_sd = S(0.2);
   c.motion.accel_offset_limit = S(0.8);
   c.motion.max_correction_rate = S(2.5);
   c.motion.slip_bridge_rate = S(0.15);
@@ -161,6 +169,7 @@ est::Calibration<Scalar> every_field_changed() {
   c.motion.max_front_steer_angle = S(0.6);
   c.motion.dead_reckoning_max_time = S(0.4);
   c.motion.lateral_leak_time = S(0.8);
+  c.motion.ins_lat_velocity_sd = S(0.03);
   c.tyre = est::TyreSet::kMf87;
   c.normaliser = est::Normaliser::kAdjacentRoadPeak;
   c.typical_roads =
@@ -187,6 +196,9 @@ est::Calibration<Scalar> every_field_changed() {
   c.filter.lat_velocity_error_sd = S(0.4) / S(3);
   c.filter.long_velocity_drift = S(0.1) / S(3);
   c.filter.lat_velocity_drift = S(0.2) / S(3);
+  c.filter.velocity_error_floor = S(0.1) / S(3);
+  c.filter.long_velocity_error_rel = S(0.01) / S(3);
+  c.filter.lat_velocity_error_rel = S(0.4) / S(3);
   c.status.max_mean_nis = S(7) / S(3);
   c.status.nis_window_time = S(2) / S(3);
   c.filter.accel_noise = S(0.2);

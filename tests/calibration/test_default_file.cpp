@@ -65,7 +65,7 @@ TEST(calibration, DefaultFileNamesEveryValueWithItsUnit) {
   EXPECT_EQ(file["vehicle"]["rolling_resistance"], 0.012);
   EXPECT_EQ(file["vehicle"]["steering_ratio"], 16.0);
   EXPECT_EQ(file["vehicle"]["use_roll_stiffness_split"], false);
-  EXPECT_EQ(file["motion"]["accel_offset_gain"], physical(0.25, "1/s^2"));
+  EXPECT_EQ(file["motion"]["accel_offset_drift"], physical(0.003, "m/s^2/sqrt(s)"));
   EXPECT_EQ(file["tyre"]["set"], "pacejka2006");
   EXPECT_EQ(file["tyre"]["normaliser"], "mf_own_peak");
   // The six typical roads of the paper, without dry cobblestone (method.md 1.3).

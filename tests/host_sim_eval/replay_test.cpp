@@ -172,7 +172,8 @@ TEST(Replay, OutputFramesReadBackThroughTheEvaluatorWithTheirValues) {
 // The scenario library's ISO 21994 ABS stop on road mode (b), simulated here, replayed through the
 // baseline, scored by the evaluator. Cruising before the brake application uses about 5 % of the
 // friction: the baseline does not claim Valid. Under the ABS (from 2 s) the tyres saturate, and within
-// half a second it is Valid and within +-0.05.
+// the 1 s it is Valid and within +-0.05 (Valid waits until the estimate has settled inside its
+// own band, so the fast convergence itself is not published as Valid).
 TEST(Replay, BaselineLearnsMuOnlyOnceTheAbsSaturatesTheTyres) {
   const mu::sim::Scenario scenario =
       mu::sim::parse_scenario_file(std::string(MU_SCENARIO_LIBRARY_DIR) + "/iso21994_abs_braking.json");
@@ -214,7 +215,7 @@ TEST(Replay, BaselineLearnsMuOnlyOnceTheAbsSaturatesTheTyres) {
     }
   }
   ASSERT_TRUE(m.after_excitation.fine.has_value());
-  EXPECT_LE(*m.after_excitation.fine, 0.5);
+  EXPECT_LE(*m.after_excitation.fine, 1.0);
   EXPECT_LT(m.rmse, 0.03);
 }
 

@@ -3,7 +3,7 @@
 vehicle's CAN log, mu_ecu --replay runs the firmware on it, mu_eval scores the output against the truth.
 
 Checks per scenario: every output frame at its cycle for the whole log, no E2E error and no malformed line
-in the ECU's output, and the accuracy figures against the results measured on 2026-12-19 (README "Results on
+in the ECU's output, and the accuracy figures against the results measured on 2026-12-20 (README "Results on
 the simulated scenarios"): availability at most 0.05 below, RMSE while Valid at most 0.01 above, and the time
 with a false Valid (|error| > 0.05 while Valid, as a share of the whole log) at most 0.005 above. A scenario
 measured never Valid must stay never Valid. These pin the estimator as it is, misses included (README marks
@@ -19,17 +19,17 @@ import sys
 # scenario: (measured availability, measured RMSE while Valid, measured false-Valid share); None = never Valid
 MEASURED = {
     "highway_cruise_10min": None,
-    "iso14512_split_mu_braking": (0.004, 0.182, 1.000),
-    "iso21994_abs_braking": (0.654, 0.007, 0.000),
-    "iso3888_2_double_lane_change": (0.184, 0.035, 0.014),
-    "iso4138_steady_circle": None,
-    "iso7401_step_steer": (0.692, 0.020, 0.000),
-    "iso7975_braking_in_turn": (0.153, 0.039, 0.000),
+    "iso14512_split_mu_braking": None,
+    "iso21994_abs_braking": (0.709, 0.010, 0.000),
+    "iso3888_2_double_lane_change": (0.008, 0.093, 0.167),
+    "iso4138_steady_circle": (0.254, 0.004, 0.000),
+    "iso7401_step_steer": (0.387, 0.004, 0.000),
+    "iso7975_braking_in_turn": (0.158, 0.020, 0.000),
     "low_speed_manoeuvring": None,
-    "mu_step_dry_wet_snow_ice": (0.446, 0.017, 0.000),
+    "mu_step_dry_wet_snow_ice": (0.436, 0.029, 0.019),
     "paper_circle_braking": None,
-    "paper_half_circle_33m": (0.016, 0.199, 1.000),
-    "paper_straight_35kph": (0.213, 0.041, 0.057),
+    "paper_half_circle_33m": None,
+    "paper_straight_35kph": (0.152, 0.041, 0.000),
     "paper_straight_braking": None,
 }
 CYCLES_MS = {"0x300": 10, "0x301": 20, "0x302": 20, "0x303": 20, "0x310": 100}

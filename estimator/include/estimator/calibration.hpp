@@ -62,6 +62,17 @@ struct FilterTuning {
   Scalar lat_velocity_error_sd = math::lit<Scalar>(0.15L);
   Scalar long_velocity_drift = math::lit<Scalar>(0.05L);
   Scalar lat_velocity_drift = math::lit<Scalar>(0.05L);
+  // How large the pre-estimate's errors can be, so the filter's velocity errors are held within them
+  // (friction_filter.hpp, bound_velocity_error): a floor for quantisation and noise [m/s] plus
+  //   v_x while it tracks the wheels: the slip of its reference wheels (a driven wheel, the free-rolling
+  //       slip of the tyre's offsets and rolling resistance), a fraction of |v_x|; while the wheels
+  //       slip, a_x integration carries v_x and only the drift above bounds its growth;
+  //   v_y from the single-track model: a fraction of the rear axle's slip velocity v_y - b r, the part
+  //       of v_y that the model's cornering stiffness decides (b r is kinematics); from INS_Vy the
+  //       INS's own accuracy (motion.ins_lat_velocity_sd).
+  Scalar velocity_error_floor = math::lit<Scalar>(0.02L);
+  Scalar long_velocity_error_rel = math::lit<Scalar>(0.005L);
+  Scalar lat_velocity_error_rel = math::lit<Scalar>(0.3L);
   Scalar accel_noise = math::lit<Scalar>(0.15L);         // sigma of a_x and a_y, incl. model error [m/s^2]
   Scalar yaw_accel_noise = math::lit<Scalar>(0.5L);      // sigma of the differentiated yaw rate [rad/s^2]
   Scalar wheel_force_noise = math::lit<Scalar>(150.0L);  // sigma of Fx from wheel dynamics [N]
@@ -218,7 +229,7 @@ CalibrationError validate(const Calibration<Scalar>& c) {
   }
   const MotionEstimatorParams<Scalar>& motion = c.motion;
   if (!positive(motion.dt_min) || !(motion.dt_min < motion.dt_max) ||
-      !positive(motion.max_front_steer_angle) ||
+      !positive(motion.max_front_steer_angle) || !positive(motion.ins_lat_velocity_sd) ||
       !(motion.max_front_steer_angle < math::lit<Scalar>(1.5707963267948966L))) {
     return CalibrationError::kMotion;
   }
@@ -230,9 +241,10 @@ CalibrationError validate(const Calibration<Scalar>& c) {
   if (!positive(f.process_noise) || !positive(f.accel_noise) || !positive(f.yaw_accel_noise) ||
       !positive(f.long_velocity_error_sd) || !positive(f.lat_velocity_error_sd) ||
       !positive(f.long_velocity_drift) || !positive(f.lat_velocity_drift) ||
-      !positive(f.coefficient_deviation_sd) || !positive(f.coefficient_deviation_noise) ||
-      !positive(f.wheel_force_noise) || !positive(f.initial_variance) || !positive(f.yaw_accel_cutoff) ||
-      !positive(f.wheel_accel_cutoff)) {
+      !positive(f.velocity_error_floor) || !(f.long_velocity_error_rel >= Scalar(0)) ||
+      !(f.lat_velocity_error_rel >= Scalar(0)) || !positive(f.coefficient_deviation_sd) ||
+      !positive(f.coefficient_deviation_noise) || !positive(f.wheel_force_noise) ||
+      !positive(f.initial_variance) || !positive(f.yaw_accel_cutoff) || !positive(f.wheel_accel_cutoff)) {
     return CalibrationError::kFilterNoise;
   }
   if (!positive(f.state_min) || !(f.state_min < f.state_max) || !(f.initial_mu >= f.state_min) ||

@@ -30,6 +30,7 @@
 #include <cstdint>
 
 #include "estimator/calibration.hpp"
+#include "estimator/cholesky_guard.hpp"
 #include "estimator/fusion.hpp"
 #include "estimator/magic_formula.hpp"
 #include "estimator/profile.hpp"
@@ -56,13 +57,19 @@ struct FrictionMeasurement {
   PerWheel<TyreForces<Scalar>> force_per_long_velocity{};
   PerWheel<TyreForces<Scalar>> force_per_lat_velocity{};
   PerWheel<Scalar> normal_force{};  // Fz [N]
-  // Rolling resistance of each wheel, f_r Fz against the direction of travel [N]: part of the net
-  // longitudinal contact force that does not come from slip, so it is not scaled by mu.
-  PerWheel<Scalar> rolling_resistance{};
-  PerWheel<Measured<Scalar>> wheel_long_force{};  // from wheel dynamics, optional [N]
-  PerWheel<Scalar> slip_ratio{};                  // kappa, for the excitation test [-]
-  PerWheel<Scalar> slip_angle{};                  // alpha, for the excitation test [rad]
-  PerWheel<bool> slips_usable{};                  // slip ratio and slip angle both valid
+  // Standard deviation of the pre-estimated v_y this step [m/s]: INS_Vy is far better than the
+  // single-track model, and the lateral velocity error can be no larger than its source's error.
+  Scalar lat_velocity_sd = Scalar(0);
+  // The same for v_x [m/s]; 0 while the pre-estimate does not track the wheels (no bound then).
+  Scalar long_velocity_sd = Scalar(0);
+  // While a_x alone carries v_x (the wheels slip), the growth of its variance this step [m^2/s^2]: the
+  // drift of the v_x error, from what the pre-estimate knows of its a_x offset and noise.
+  Scalar long_velocity_variance_growth = Scalar(0);
+  // The contact force F_x from the wheel's spin equation, optional [N] (see MuEstimator::wheel_force).
+  PerWheel<Measured<Scalar>> wheel_long_force{};
+  PerWheel<Scalar> slip_ratio{};  // kappa, for the excitation test [-]
+  PerWheel<Scalar> slip_angle{};  // alpha, for the excitation test [rad]
+  PerWheel<bool> slips_usable{};  // slip ratio and slip angle both valid
 };
 
 template <typename Scalar>
@@ -148,11 +155,13 @@ class FrictionFilter {
 
   FrictionStepResult<Scalar> step(const FrictionMeasurement<Scalar>& m, Scalar dt) {
     FrictionStepResult<Scalar> result;
-    filter_.predict_random_walk(process_noise(dt));
+    bound_velocity_error(kLongVelocityErrorIndex, m.long_velocity_sd);
+    bound_velocity_error(kLatVelocityErrorIndex, m.lat_velocity_sd);
+    filter_.predict_random_walk(process_noise(dt, m.long_velocity_variance_growth));
     result.status.merge(filter_.status());
     excitation_.mark(m, result);
+    update(m, result);
     if (any_excited(result)) {
-      update(m, result);
       informed_time_ += dt;
     }
     return result;
@@ -182,6 +191,14 @@ class FrictionFilter {
   }
   Scalar informed_time() const { return informed_time_; }
 
+  // Whether any state, coefficient or velocity error, sits on its box: there the covariance no longer
+  // describes the error (the clamp moved the state, not the data).
+  bool on_state_box() const {
+    const FilterState& x = filter_.state();
+    const typename Filter::Config& box = filter_.config();
+    return (x.array() <= box.state_min.array()).any() || (x.array() >= box.state_max.array()).any();
+  }
+
   // The measurement model h(x) for one sigma point, public so tests can build consistent data with it.
   static MeasurementVector predict(const VehicleParams<Scalar>& vehicle, const FilterState& x,
                                    const FrictionMeasurement<Scalar>& m) {
@@ -200,7 +217,7 @@ class FrictionFilter {
       const TyreForces<Scalar>& per_dv_y = m.force_per_lat_velocity[wheel];
       const Scalar fbar_x = m.normalised_force[wheel].fx + per_dv_x.fx * dv_x + per_dv_y.fx * dv_y;
       const Scalar fbar_y = m.normalised_force[wheel].fy + per_dv_x.fy * dv_x + per_dv_y.fy * dv_y;
-      force_x[wheel] = x(mu_x_index(wheel)) * fbar_x + m.rolling_resistance[wheel];
+      force_x[wheel] = x(mu_x_index(wheel)) * fbar_x;
       force_y[wheel] = x(mu_y_index(wheel)) * fbar_y;
     }
     const BodyAcceleration<Scalar> body = forces_to_body.apply(force_x, force_y);
@@ -268,7 +285,8 @@ class FrictionFilter {
     return P;
   }
 
-  typename Filter::StateMatrix process_noise(Scalar dt) const {
+  // bridged_growth > 0: the pre-estimate's own v_x variance growth replaces the calibrated drift.
+  typename Filter::StateMatrix process_noise(Scalar dt, Scalar bridged_growth) const {
     // Q of the coefficients is specified per nominal step, that of the velocity errors per second; a
     // longer step accumulates proportionally more drift.
     const Scalar steps = math::clamp(dt / nominal_dt_, Scalar(0), Scalar(10));
@@ -276,13 +294,35 @@ class FrictionFilter {
     typename Filter::StateMatrix Q =
         tied_coefficients(tuning_.process_noise * steps, tuning_.coefficient_deviation_noise * steps);
     Q(kLongVelocityErrorIndex, kLongVelocityErrorIndex) =
-        tuning_.long_velocity_drift * tuning_.long_velocity_drift * seconds;
+        bridged_growth > Scalar(0) ? bridged_growth
+                                   : tuning_.long_velocity_drift * tuning_.long_velocity_drift * seconds;
     Q(kLatVelocityErrorIndex, kLatVelocityErrorIndex) =
         tuning_.lat_velocity_drift * tuning_.lat_velocity_drift * seconds;
     return Q;
   }
 
   static bool any(const PerWheel<bool>& flags) { return flags[0] || flags[1] || flags[2] || flags[3]; }
+
+  // A velocity error is the error of this step's pre-estimate, which can be no larger than its source
+  // allows (sd): where the filter's belief is wider, the bound is applied as what it is, a measurement
+  // "error = 0 +- s" of that one state whose noise s^2 = sd^2 P / (P - sd^2) leaves exactly sd^2. As a
+  // Kalman update it also moves the coefficients correlated with the error, so a velocity error that
+  // drifted along an unobservable direction takes its coefficients back with it.
+  void bound_velocity_error(int index, Scalar sd) {
+    const typename Filter::StateMatrix& P = filter_.covariance();
+    const Scalar variance = P(index, index);
+    const Scalar bound = sd * sd;
+    if (!(sd > Scalar(0)) || !(variance > bound)) {
+      return;
+    }
+    const Scalar noise = bound * variance / (variance - bound);
+    const FilterState gain = P.col(index) / (variance + noise);
+    const FilterState x = filter_.state() - gain * filter_.state()(index);
+    typename Filter::StateMatrix updated = P - gain * P.row(index);
+    symmetrise(updated);
+    filter_.set_covariance(updated);
+    static_cast<void>(filter_.set_state(x));  // finite: a finite state minus a finite correction
+  }
 
   static bool any_excited(const FrictionStepResult<Scalar>& result) {
     return any(result.excited_x) || any(result.excited_y);
@@ -300,7 +340,7 @@ class FrictionFilter {
     // the gate. The yaw row is informed by either direction.
     const bool any_x = any(result.excited_x);
     const bool any_y = any(result.excited_y);
-    active(kRowLongAccel) = any_x;
+    active(kRowLongAccel) = true;
     active(kRowLatAccel) = any_y;
     active(kRowYawAccel) = m.yaw_accel_valid && (any_x || any_y);
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {

@@ -9,13 +9,16 @@
 // x, and when it points forward they read high. That holds in both travel directions, so everything
 // below works on signed body-x speeds without a notion of "forward". A slip-robust pick chooses the
 // reference: with a rearward force the second-highest wheel, with a forward force the second-lowest,
-// otherwise the mean of the middle two. A second-order complementary filter integrates
-// dv_x/dt = a_x - b + v_y r and pulls toward that reference, and learns the a_x offset b (sensor bias,
-// gentle road grade) while cruising with wheels and estimate in agreement. The pull is asymmetric:
-// under a rearward force the filter follows the reference upward at the normal rate but downward only
-// at slip_bridge_rate, and the mirror image under a forward force. During an ABS stop with every wheel
-// at 10-15 % slip, v_x is then carried by a_x and the wheels only bound it. Every correction is
-// rate-limited, so a single wrong wheel sample cannot make v_x jump.
+// otherwise the mean of the middle two. A two-state Kalman filter over [v_x, b] integrates
+// dv_x/dt = a_x - b + v_y r and corrects toward that reference; it learns the a_x offset b (sensor bias,
+// gentle road grade) while cruising with wheels and estimate in agreement, as fast as the data allow
+// (its gain follows the offset's uncertainty, not a fixed time constant), and it knows how uncertain
+// v_x is (long_velocity_variance). The correction is asymmetric: under a rearward force the filter
+// follows the reference upward but downward only at slip_bridge_rate, and the mirror image under a
+// forward force. During a stop with every wheel slipping, v_x is then carried by a_x alone, and its
+// variance grows by what the offset's uncertainty and the a_x noise integrate to; the friction filter
+// takes that growth as the drift of its v_x error. Every correction is rate-limited, so a single
+// wrong wheel sample cannot make v_x jump.
 //
 // v_y. From INS_Velocity when the caller has it; otherwise dv_y/dt = a_y - v_x r is integrated with a
 // leak toward the single-track steady state (vehicle_model.hpp), which removes the drift of pure
@@ -42,10 +45,14 @@ struct MotionEstimatorParams {
   // integration step).
   Scalar dt_min = math::lit<Scalar>(0.001L);
   Scalar dt_max = math::lit<Scalar>(0.1L);
-  // Bandwidth of the pull toward the wheel reference [1/s] and of the a_x offset learning [1/s^2]:
-  // s^2 + 2 s + 0.25 has poles at -1.87 and -0.13, i.e. v_x settles in ~0.5 s, the offset in ~7.5 s.
-  Scalar wheel_correction_gain = math::lit<Scalar>(2.0L);
-  Scalar accel_offset_gain = math::lit<Scalar>(0.25L);
+  // The Kalman filter over [v_x, b]. White noise of a_x as the filter integrates it [m/s^2 per sqrt(Hz)]
+  // (sensor noise and the unmodelled terms of dv_x/dt, e.g. pitch), drift of the offset [m/s^2 per
+  // sqrt(s)] (grade changes), error of the wheel reference per sample [m/s] (speed quantisation, wheel
+  // hop, the changing slip of a driven reference wheel), and the offset's spread before any learning.
+  Scalar accel_noise_density = math::lit<Scalar>(0.02L);
+  Scalar accel_offset_drift = math::lit<Scalar>(0.003L);
+  Scalar reference_noise = math::lit<Scalar>(0.05L);
+  Scalar initial_accel_offset_sd = math::lit<Scalar>(0.1L);
   Scalar accel_offset_limit = math::lit<Scalar>(1.0L);  // |b| [m/s^2], ~ a 10 % grade
   // Largest correction rate [m/s^2] toward a trusted reference.
   Scalar max_correction_rate = math::lit<Scalar>(3.0L);
@@ -74,6 +81,9 @@ struct MotionEstimatorParams {
   // Time constant of the leak of v_y toward the single-track steady state [s]. A lateral accelerometer
   // offset e biases v_y by e times this.
   Scalar lateral_leak_time = math::lit<Scalar>(1.0L);
+  // Accuracy of INS_Vy (1 sigma) [m/s], from the INS's data sheet: the friction filter's lateral
+  // velocity error is held within it while v_y comes from the INS.
+  Scalar ins_lat_velocity_sd = math::lit<Scalar>(0.02L);
 };
 
 template <typename Scalar>
@@ -108,6 +118,10 @@ enum class VyStatus : std::uint8_t {
 template <typename Scalar>
 struct MotionEstimate {
   Scalar long_velocity = Scalar(0);  // v_x [m/s]
+  // Variance of v_x [m^2/s^2], and how much of it this step added without a wheel correction (slip
+  // bridging, dead reckoning; 0 while the wheels correct v_x).
+  Scalar long_velocity_variance = Scalar(0);
+  Scalar long_velocity_variance_growth = Scalar(0);
   bool long_velocity_valid = false;
   VxStatus long_velocity_status = VxStatus::kNotInitialised;
   Scalar lat_velocity = Scalar(0);  // v_y [m/s]
@@ -242,6 +256,7 @@ class MotionEstimator {
       time_without_wheels_ = Scalar(0);
       if (!initialised_ || lost_) {
         long_velocity_ = speeds.middle();
+        start_covariance();
         initialised_ = true;
         lost_ = false;
       }
@@ -256,6 +271,31 @@ class MotionEstimator {
       fuse(inputs, speeds, dt);
     }
     estimate_.long_velocity = long_velocity_;
+    estimate_.long_velocity_variance = covariance_.vv;
+  }
+
+  // [v_x, b] start from one reference sample and the offset's prior; an offset already learned is kept
+  // (a lost v_x says nothing about the accelerometer).
+  void start_covariance() {
+    const Scalar reference = tuning_.reference_noise;
+    const Scalar offset = tuning_.initial_accel_offset_sd;
+    covariance_.vv = reference * reference;
+    covariance_.vb = Scalar(0);
+    if (!initialised_) {
+      covariance_.bb = offset * offset;
+    }
+  }
+
+  // Prediction of [v_x, b] over dt: v_x += (a_x - b) dt, so F = [1 -dt; 0 1]. Returns the growth of
+  // the v_x variance.
+  Scalar predict_covariance(Scalar dt) {
+    const Scalar before = covariance_.vv;
+    const Scalar q_v = tuning_.accel_noise_density * tuning_.accel_noise_density * dt;
+    const Scalar q_b = tuning_.accel_offset_drift * tuning_.accel_offset_drift * dt;
+    covariance_.vv += dt * (dt * covariance_.bb - Scalar(2) * covariance_.vb) + q_v;
+    covariance_.vb -= dt * covariance_.bb;
+    covariance_.bb += q_b;
+    return covariance_.vv - before;
   }
 
   void set_long_status(VxStatus status, bool valid) {
@@ -273,12 +313,15 @@ class MotionEstimator {
       return;
     }
     long_velocity_ += long_accel_model(inputs) * dt;
+    estimate_.long_velocity_variance_growth = predict_covariance(dt);
     set_long_status(VxStatus::kDeadReckoning, true);
   }
 
   void follow_wheels(const SortedSpeeds<Scalar>& speeds, Scalar dt) {
     const Scalar step_limit = tuning_.max_wheel_only_rate * dt;
     long_velocity_ += math::clamp(speeds.middle() - long_velocity_, -step_limit, step_limit);
+    start_covariance();
+    estimate_.long_velocity_variance_growth = Scalar(0);
     set_long_status(VxStatus::kWheelsOnly, true);
   }
 
@@ -296,29 +339,63 @@ class MotionEstimator {
     const Scalar accel = long_accel_model(inputs);
     const LongForce force = long_force(accel);
     const Scalar predicted = long_velocity_ + accel * dt;
+    const Scalar growth = predict_covariance(dt);
     const Scalar innovation = select_reference(speeds, force) - predicted;
     const bool slip_direction = (force == LongForce::kRearward && innovation < Scalar(0)) ||
                                 (force == LongForce::kForward && innovation > Scalar(0));
-    const Scalar rate_limit = slip_direction ? tuning_.slip_bridge_rate : tuning_.max_correction_rate;
-    const Scalar correction_rate =
-        math::clamp(tuning_.wheel_correction_gain * innovation, -rate_limit, rate_limit);
-    long_velocity_ = predicted + correction_rate * dt;
-
     // Only a small steady disagreement is evidence of an a_x offset; a large one is a transient (a
     // reacquired speed, a slipping wheel) and would teach an offset that then misclassifies the force.
     const Scalar band = math::max(tuning_.slip_band_abs, tuning_.slip_band_rel * math::abs(predicted));
     const bool within_band = math::abs(innovation) <= band;
-    if (force == LongForce::kSmall && within_band) {
-      learn_accel_offset(innovation, dt);
+    const bool learn_offset = force == LongForce::kSmall && within_band && settled(innovation, dt);
+    long_velocity_ = predicted;
+    if (slip_direction) {
+      // The wheels read what slip makes them read: no information on v_x beyond the bridge's pull.
+      long_velocity_ +=
+          math::clamp(innovation, -tuning_.slip_bridge_rate * dt, tuning_.slip_bridge_rate * dt);
+      estimate_.long_velocity_variance_growth = growth;
+    } else {
+      correct(innovation, dt, learn_offset);
+      estimate_.long_velocity_variance_growth = Scalar(0);
     }
     const bool slipping = slip_direction && !within_band;
     set_long_status(slipping ? VxStatus::kSlipBridging : VxStatus::kTracking, true);
   }
 
-  // innovation = reference - prediction: a positive one means a_x - b read too low.
-  void learn_accel_offset(Scalar innovation, Scalar dt) {
-    accel_offset_ = math::clamp(accel_offset_ - tuning_.accel_offset_gain * innovation * dt,
-                                -tuning_.accel_offset_limit, tuning_.accel_offset_limit);
+  // Whether the wheels and the prediction have agreed within kOffsetGate standard deviations of the
+  // innovation for kOffsetSettleTime: the tail of a transient (v_x still closing on a reacquired speed
+  // at the rate limit) is a lag, not an a_x offset.
+  bool settled(Scalar innovation, Scalar dt) {
+    const Scalar spread = covariance_.vv + tuning_.reference_noise * tuning_.reference_noise;
+    const bool agrees = innovation * innovation <= kOffsetGate<Scalar> * kOffsetGate<Scalar> * spread;
+    time_agreeing_ = agrees ? time_agreeing_ + dt : Scalar(0);
+    return time_agreeing_ >= kOffsetSettleTime<Scalar>;
+  }
+  template <typename S>
+  static constexpr S kOffsetGate = static_cast<S>(3.0L);
+  template <typename S>
+  static constexpr S kOffsetSettleTime = static_cast<S>(0.5L);  // [s]
+
+  // The Kalman correction toward the reference (innovation = reference - prediction). Without offset
+  // learning, b and its covariance stay as they are and only v_x is corrected (a Schmidt update of b).
+  // The v_x step is rate-limited; a clipped step is a smaller gain, so the variance update stays
+  // conservative.
+  void correct(Scalar innovation, Scalar dt, bool learn_offset) {
+    const Scalar noise = tuning_.reference_noise * tuning_.reference_noise;
+    const Scalar s = covariance_.vv + noise;
+    const Scalar gain_v = covariance_.vv / s;
+    const Scalar step_limit = tuning_.max_correction_rate * dt;
+    long_velocity_ += math::clamp(gain_v * innovation, -step_limit, step_limit);
+    if (learn_offset) {
+      const Scalar gain_b = covariance_.vb / s;
+      accel_offset_ = math::clamp(accel_offset_ + gain_b * innovation, -tuning_.accel_offset_limit,
+                                  tuning_.accel_offset_limit);
+      covariance_.bb -= gain_b * covariance_.vb;
+      covariance_.vb -= gain_v * covariance_.vb;
+    } else {
+      covariance_.vb -= gain_v * covariance_.vb;
+    }
+    covariance_.vv -= gain_v * covariance_.vv;
   }
 
   void update_lat_velocity(const MotionInputs<Scalar>& inputs, Scalar dt) {
@@ -358,7 +435,14 @@ class MotionEstimator {
   Scalar long_velocity_ = Scalar(0);
   Scalar lat_velocity_ = Scalar(0);
   Scalar accel_offset_ = Scalar(0);
+  // Covariance of [v_x, b]: var(v_x), cov(v_x, b), var(b).
+  struct {
+    Scalar vv = Scalar(0);
+    Scalar vb = Scalar(0);
+    Scalar bb = Scalar(0);
+  } covariance_;
   Scalar time_without_wheels_ = Scalar(0);
+  Scalar time_agreeing_ = Scalar(0);
   bool initialised_ = false;
   bool lost_ = false;
 };

@@ -14,8 +14,11 @@
 //   NotExcited no coefficient has been excited since power-up or the last reset: no estimate.
 //   Converging an estimate exists but its 5..95 % band is wider than valid_max_band_width, or it has
 //              been excited for less than min_informed_time in total, or the recent innovations are
-//              inconsistent with the model (mean NIS per dof above max_mean_nis), or a coefficient sits
-//              on the filter's state box.
+//              inconsistent with the model (mean NIS per dof above max_mean_nis), or a filter state (a
+//              coefficient or a velocity error) sits on its box, or the estimate has not settled: it
+//              is further than its own standard deviation from its average over nis_window_time (a
+//              filter still converging, or drifting along a direction the data do not fix, moves
+//              faster than its bounds admit).
 //   Valid      otherwise.
 
 #include <cstdint>
@@ -93,6 +96,8 @@ class MuEstimator {
   void reset() {
     static_cast<void>(friction_.reset());  // validate(calibration) guarantees a usable prior
     adjacent_.reset();
+    has_average_ = false;
+    settled_ = false;
   }
 
   const EstimatorOutput<Scalar>& step(const EstimatorInputs<Scalar>& raw_inputs) {
@@ -142,7 +147,7 @@ class MuEstimator {
     }
     note_filter_health(learned);
     output_.source = source(learned);
-    publish_estimate(slips, loads);
+    publish_estimate(slips, loads, dt);
     finish(EstimatorStatus::kValid);
     return output_;
   }
@@ -262,19 +267,40 @@ class MuEstimator {
     m.normal_force = loads.normal_force;
     m.slip_ratio = slips.slip_ratio;
     m.slip_angle = slips.slip_angle;
+    m.lat_velocity_sd = lat_velocity_sd(in.yaw_rate.value);
+    m.long_velocity_sd = long_velocity_sd(speed);
+    m.long_velocity_variance_growth = motion_.estimate().long_velocity_variance_growth;
     const Scalar reference_peak = adjacent_.selected().peak.mu;
     MU_PROFILE_SCOPE(kTyreModel);
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
       const bool usable = slips.slip_ratio_valid[wheel] && slips.slip_angle_valid[wheel];
       m.slips_usable[wheel] = usable;
-      m.rolling_resistance[wheel] =
-          -math::sign(speed) * vehicle.rolling_resistance * loads.normal_force[wheel];
-      m.wheel_long_force[wheel] = wheel_force(in, wheel, dt, usable);
+      m.wheel_long_force[wheel] = wheel_force(in, wheel, dt, usable, loads.normal_force[wheel]);
       if (usable) {
         linearise_tyre(slips, loads, reference_peak, wheel, m);
       }
     }
     return m;
+  }
+
+  // How large the pre-estimate's errors can be this step (FilterTuning::velocity_error_floor); 0: no bound.
+  Scalar long_velocity_sd(Scalar speed) const {
+    const FilterTuning<Scalar>& f = calibration_.filter;
+    if (motion_.estimate().long_velocity_status != VxStatus::kTracking) {
+      return Scalar(0);
+    }
+    return math::min(f.long_velocity_error_sd,
+                     f.velocity_error_floor + f.long_velocity_error_rel * math::abs(speed));
+  }
+  Scalar lat_velocity_sd(Scalar yaw_rate) const {
+    const FilterTuning<Scalar>& f = calibration_.filter;
+    const MotionEstimate<Scalar>& motion = motion_.estimate();
+    if (motion.lat_velocity_status == VyStatus::kIns) {
+      return calibration_.motion.ins_lat_velocity_sd;
+    }
+    const Scalar rear_slip_velocity = motion.lat_velocity - calibration_.vehicle.cg_to_rear_axle * yaw_rate;
+    return math::min(f.lat_velocity_error_sd,
+                     f.velocity_error_floor + f.lat_velocity_error_rel * math::abs(rear_slip_velocity));
   }
 
   // Fbar at the measured slips, and its first-order change with the errors of v_x and v_y: the tyre's
@@ -297,8 +323,12 @@ class MuEstimator {
         per_velocity(fbar.fy, d.kappa_per_lat_velocity, d.alpha_per_lat_velocity)};
   }
 
-  // F_x = (T - J omega') / R_e from the wheel's spin equation, when PT_WheelTorques is present.
-  Measured<Scalar> wheel_force(const EstimatorInputs<Scalar>& in, std::size_t wheel, Scalar dt, bool usable) {
+  // The contact force from the wheel's spin equation J omega' = T - R_e F_x - M_r, when PT_WheelTorques
+  // is present. The rolling resistance moment M_r = f_r Fz R_e acts on the wheel, not on the body: the
+  // body feels it only as the slip at which the tyre produces F_x = -f_r Fz on a free-rolling wheel, so
+  // the tyre model at the measured slip already carries it and the body force is mu Fbar alone.
+  Measured<Scalar> wheel_force(const EstimatorInputs<Scalar>& in, std::size_t wheel, Scalar dt, bool usable,
+                               Scalar normal_force) {
     const VehicleParams<Scalar>& vehicle = calibration_.vehicle;
     const Measured<Scalar> spin{in.wheel_speed[wheel].value / vehicle.rolling_radius,
                                 in.wheel_speed[wheel].valid};
@@ -308,7 +338,10 @@ class MuEstimator {
     if (!usable || !torque.valid || !spin_accel.valid) {
       return {Scalar(0), false};
     }
-    return {(torque.value - vehicle.wheel_inertia * spin_accel.value) / vehicle.rolling_radius, true};
+    const Scalar rolling_resistance = math::sign(spin.value) * vehicle.rolling_resistance * normal_force;
+    return {(torque.value - vehicle.wheel_inertia * spin_accel.value) / vehicle.rolling_radius -
+                rolling_resistance,
+            true};
   }
 
   static Scalar excitation(const FrictionMeasurement<Scalar>& m) {
@@ -347,13 +380,6 @@ class MuEstimator {
     mean_nis_ += blend * (learned.nis / learned.nis_dof - mean_nis_);
   }
 
-  // Whether the estimate sits on the filter's state box: there the covariance no longer describes the
-  // error (the clamp moved the state, not the data).
-  bool on_state_bound() const {
-    const FrictionState<Scalar> x = friction_.state();
-    return x.minCoeff() <= calibration_.filter.state_min || x.maxCoeff() >= calibration_.filter.state_max;
-  }
-
   void note_filter_health(const FrictionStepResult<Scalar>& learned) {
     const UkfStatus& s = learned.status;
     const bool fault = s.has(UkfFlag::kCholeskyFailed) || s.has(UkfFlag::kCovarianceReset) ||
@@ -366,7 +392,7 @@ class MuEstimator {
     output_.filter_resets = friction_.counters().covariance_resets + friction_.reinflations();
   }
 
-  void publish_estimate(const WheelSlips<Scalar>& slips, const WheelLoads<Scalar>& loads) {
+  void publish_estimate(const WheelSlips<Scalar>& slips, const WheelLoads<Scalar>& loads, Scalar dt) {
     PerWheel<WheelFusionInput<Scalar>> wheels{};
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
       wheels[wheel].slip_angle = slips.slip_angle[wheel];
@@ -397,6 +423,19 @@ class MuEstimator {
     output_.mu_y_opt = fused.mu_y_opt;
     output_.road_class = can_road_class(roads_[roads_.nearest(fused.mu_peak)].road.id);
     adjacent_.update(fused.mu_peak);
+    note_settling(fused, dt);
+  }
+
+  // The estimate's exponential average over nis_window_time, from its first value on. Settled: the
+  // estimate lies within its own 90 % band around that average.
+  void note_settling(const FusedEstimate<Scalar>& fused, Scalar dt) {
+    if (!has_average_) {
+      average_mu_ = fused.mu_peak;
+      has_average_ = true;
+    }
+    average_mu_ +=
+        math::min(dt / calibration_.status.nis_window_time, Scalar(1)) * (fused.mu_peak - average_mu_);
+    settled_ = math::abs(fused.mu_peak - average_mu_) <= kNormalQuantile95<Scalar> * fused.sigma;
   }
 
   // `candidate` is what the inputs allow (Degraded, or Valid when they were fine); the rules in the
@@ -415,7 +454,7 @@ class MuEstimator {
       output_.has_estimate = false;
     } else if (!(band <= calibration_.status.valid_max_band_width) ||
                friction_.informed_time() < calibration_.status.min_informed_time ||
-               !(mean_nis_ <= calibration_.status.max_mean_nis) || on_state_bound()) {
+               !(mean_nis_ <= calibration_.status.max_mean_nis) || friction_.on_state_box() || !settled_) {
       output_.status = EstimatorStatus::kConverging;
     } else {
       output_.status = EstimatorStatus::kValid;
@@ -434,6 +473,9 @@ class MuEstimator {
   PerWheel<FilteredDerivative> wheel_accel_{};
   EstimatorOutput<Scalar> output_{};
   Scalar mean_nis_ = Scalar(1);  // starts at the consistent value: no evidence either way
+  Scalar average_mu_ = Scalar(0);
+  bool has_average_ = false;
+  bool settled_ = false;
   std::uint32_t fault_steps_left_ = 0;
   std::uint32_t unusable_steps_ = 0;
   bool had_usable_inputs_ = false;

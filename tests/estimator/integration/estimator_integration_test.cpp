@@ -72,10 +72,14 @@ TYPED_TEST(EstimatorTest, EqualSlipStraightBrakingIsNotIdentifiedAndItsBoundsHol
 // at its own slip, which separates mu from the common slip offset. Identified: Valid within 3 s, near
 // the truth, bounds holding it.
 constexpr double kFrontBiasedRearShare = 0.6;
+// 3 % front slip, still far below the peak. At 2 % the band's floor (set by what the data leave of the
+// common slip offset's uncertainty) sits right at valid_max_band_width, so a test there would decide
+// on the last digit of the band.
+constexpr double kIdentifyingSlip = -0.03;
 
 template <typename Scalar>
 void drive_identifying_braking(SyntheticDrive& drive, MuEstimator<Scalar>& estimator, int steps) {
-  const DriveCommand braking{-0.02, 0.0, kFrontBiasedRearShare};
+  const DriveCommand braking{kIdentifyingSlip, 0.0, kFrontBiasedRearShare};
   for (int step = 0; step < steps; ++step) {
     estimator.step(drive.step<Scalar>(braking));
   }
@@ -162,7 +166,7 @@ void expect_survives(Corrupt corrupt, const char* what) {
   }
   drive_identifying_braking(drive, estimator, 250);
   ASSERT_EQ(estimator.output().status, EstimatorStatus::kValid) << what;
-  const DriveCommand braking{-0.02, 0.0, kFrontBiasedRearShare};
+  const DriveCommand braking{kIdentifyingSlip, 0.0, kFrontBiasedRearShare};
   for (int step = 0; step < 100; ++step) {
     EstimatorInputs<Scalar> in = drive.step<Scalar>(braking);
     corrupt(in, step);

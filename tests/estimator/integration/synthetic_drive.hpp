@@ -63,9 +63,9 @@ class SyntheticDrive {
       const double alpha = slip_angle(v);
       const TyreForces<double> fbar = normalised_forces(
           tyre_, command.wheel_kappa(wheel), alpha, loads.normal_force[wheel], Normaliser::kMfOwnPeak, 1.0);
-      // The same net force as the estimator's model: the tyre's, less rolling resistance.
-      fx[wheel] = mu_true_ * fbar.fx - p.rolling_resistance * loads.normal_force[wheel];
+      fx[wheel] = mu_true_ * fbar.fx;
       wheel_force_x_[wheel] = fx[wheel];
+      wheel_load_[wheel] = loads.normal_force[wheel];
       fy[wheel] = mu_true_ * fbar.fy;
     }
     const BodyAcceleration<double> tyres = body_acceleration(p, fx, fy, command.front_steer);
@@ -88,13 +88,16 @@ class SyntheticDrive {
                                                          wheel_steer_angle(command.front_steer, wheel));
       const double speed = v.x * (1.0 + command.wheel_kappa(wheel));
       in.wheel_speed[wheel] = {static_cast<Scalar>(speed), true};
-      // T = F_x R + J omega' (spin equation), omega' from this and the previous sample.
+      // T = F_x R + M_r + J omega' (spin equation, rolling resistance moment M_r = f_r Fz R), omega'
+      // from this and the previous sample.
       const double spin_accel =
           has_previous_speed_ ? (speed - previous_speed_[wheel]) / (kDt * p.rolling_radius) : 0.0;
       previous_speed_[wheel] = speed;
       if (report_torques_) {
         in.wheel_torque[wheel] = {
-            static_cast<Scalar>(wheel_force_x_[wheel] * p.rolling_radius + p.wheel_inertia * spin_accel),
+            static_cast<Scalar>((wheel_force_x_[wheel] + p.rolling_resistance * wheel_load_[wheel]) *
+                                    p.rolling_radius +
+                                p.wheel_inertia * spin_accel),
             true};
       }
     }
@@ -117,6 +120,7 @@ class SyntheticDrive {
   double ay_ = 0.0;
   double yaw_accel_ = 0.0;
   PerWheel<double> wheel_force_x_{};
+  PerWheel<double> wheel_load_{};
   PerWheel<double> previous_speed_{};
   bool has_previous_speed_ = false;
   bool report_torques_ = false;

@@ -40,7 +40,7 @@ Measured<Scalar> measured(double value) {
 
 // omega R = v_cx + kappa |v_cx|: the MF slip definition solved for the wheel, in both directions.
 template <typename Scalar>
-MotionInputs<Scalar> inputs_from_truth(const Truth& truth, Noise& noise) {
+MotionInputs<Scalar> inputs_from_truth(const Truth& truth, Noise& noise, double accel_noise = kAccelNoise) {
   const ReferenceCar car;
   MotionInputs<Scalar> in;
   for (int w = 0; w < 4; ++w) {
@@ -48,7 +48,7 @@ MotionInputs<Scalar> inputs_from_truth(const Truth& truth, Noise& noise) {
     const double wheel = heading + truth.kappa[w] * std::fabs(heading);
     in.wheel_speed[static_cast<std::size_t>(w)] = measured<Scalar>(quantise_wheel_speed(wheel));
   }
-  in.long_accel = measured<Scalar>(truth.ax + noise.next(kAccelNoise));
+  in.long_accel = measured<Scalar>(truth.ax + noise.next(accel_noise));
   in.lat_accel = measured<Scalar>(truth.ay);
   in.yaw_rate = measured<Scalar>(truth.yaw_rate);
   in.steer_angle = measured<Scalar>(truth.steer);
@@ -73,10 +73,11 @@ struct FaultSpec {
 template <typename Scalar>
 class Run {
  public:
-  explicit Run(FaultSpec fault = {}) : estimator_(make_estimator<Scalar>()), fault_(fault) {}
+  explicit Run(FaultSpec fault = {}, double accel_noise = kAccelNoise)
+      : estimator_(make_estimator<Scalar>()), fault_(fault), accel_noise_(accel_noise) {}
 
   const MotionEstimate<Scalar>& step(const Truth& truth) {
-    MotionInputs<Scalar> in = inputs_from_truth<Scalar>(truth, noise_);
+    MotionInputs<Scalar> in = inputs_from_truth<Scalar>(truth, noise_, accel_noise_);
     apply_fault(in);
     return estimator_.update(in);
   }
@@ -109,6 +110,7 @@ class Run {
 
   MotionEstimator<Scalar> estimator_;
   FaultSpec fault_;
+  double accel_noise_;
   Noise noise_{0xC0FFEEu};
   Scalar frozen_ = Scalar(0);
   bool frozen_captured_ = false;
@@ -303,6 +305,36 @@ void vx_grade_offset_learned_before_braking() {
 }
 VEHICLE_TEST_FLOAT_AND_DOUBLE(vx_grade_offset_learned_before_braking)
 
+// Issue 10, cause 1: the friction filter needs v_x to about 0.01 m/s at weak braking slip. With an
+// accelerometer of the plant's quality (bias -0.03 m/s^2, noise sigma 0.02 m/s^2), 20 s of cruise
+// teach the offset, and over a following 10 s stop at 2 m/s^2 with every wheel at 2 % slip (the wheels
+// only bound v_x from below) v_x stays within 0.01 m/s of the truth. What is left is physics: the
+// learnt offset is off by the mean of the a_x noise over the cruise (sigma / sqrt(N), 0.0006 m/s^2 after
+// 10 s, hence 20 s here), and the stop integrates the noise itself (0.006 m/s over 10 s). The old
+// complementary filter had learnt -0.017 of the -0.031 m/s^2 after 3 s and drifted by 0.14 m/s.
+template <typename Scalar>
+void vx_within_a_centimetre_per_second_over_a_weak_stop() {
+  constexpr double kBias = -0.03;
+  constexpr double kPlantAccelNoise = 0.035;  // uniform amplitude: sigma 0.02 m/s^2
+  Run<Scalar> run({}, kPlantAccelNoise);
+  cruise(run, 20.0, 20.0, kBias);
+  double max_error = 0.0;
+  for (double t = kDt; t < 10.0 + 0.5 * kDt; t += kDt) {  // the speed at the end of each step
+    Truth truth;
+    truth.vx = 20.0 - 2.0 * t;
+    truth.ax = -2.0 + kBias;
+    for (double& k : truth.kappa) {
+      k = -0.02;
+    }
+    const MotionEstimate<Scalar>& e = run.step(truth);
+    max_error = std::max(max_error, error(vx_of(e), truth.vx));
+  }
+  std::printf("weak stop: offset learnt %.4f m/s^2, max |v_x error| %.4f m/s\n",
+              static_cast<double>(run.estimator().accel_offset()), max_error);
+  EXPECT_LT(max_error, 0.01);
+}
+VEHICLE_TEST_FLOAT_AND_DOUBLE(vx_within_a_centimetre_per_second_over_a_weak_stop)
+
 // Reverse: steady at -3 m/s, speeding up to -8 m/s, then a braked stop from -8 m/s at 4 m/s^2 (a_x > 0) with
 // 10 % brake slip on every wheel (the wheels turn slower backwards than the car moves).
 template <typename Scalar>
@@ -336,7 +368,8 @@ VEHICLE_TEST_FLOAT_AND_DOUBLE(vx_reverse_driving_and_braking)
 
 // A speed step that a_x does not explain (wheels reacquired after a long gap, a test rig) is a
 // transient, not an a_x offset: v_x moves at max_correction_rate (3 m/s^2), then settles with the
-// filter's ~0.5 s time constant, and nothing is learned. 5 m/s needs 1.7 s + settling, 16 m/s 5.3 s.
+// Kalman filter's gain, and nothing is learned (the offset learns only after the wheels and the
+// prediction agreed for a while). 5 m/s needs 1.7 s + settling, 16 m/s 5.3 s.
 template <typename Scalar>
 void vx_recovers_from_unexplained_speed_step() {
   Run<Scalar> run;
@@ -460,7 +493,9 @@ void dt_is_clamped() {
     }
     in.long_accel = measured<Scalar>(4.0);
     in.dt = s<Scalar>(dt);
-    const double expected_step = 4.0 * (dt > 0.1 ? 0.1 : 0.001);
+    // a_x less the offset learned while cruising (noise-level), over the clamped step.
+    const double offset = static_cast<double>(run.estimator().accel_offset());
+    const double expected_step = (4.0 - offset) * (dt > 0.1 ? 0.1 : 0.001);
     EXPECT_NEAR(vx_of(run.step(in)) - before, expected_step, 1e-4) << dt;
   }
 }

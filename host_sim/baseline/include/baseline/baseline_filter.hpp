@@ -81,6 +81,11 @@ class BaselineFrictionFilter {
     return false;
   }
   Scalar informed_time() const { return informed_time_; }
+  // The same status rule as the friction filter's: a coefficient on the box is not described by P.
+  bool on_state_box() const {
+    const est::FrictionState<Scalar>& x = filter_.state();
+    return x.minCoeff() <= tuning_.state_min || x.maxCoeff() >= tuning_.state_max;
+  }
 
   // h(x): the 3-DOF balance with the peak-scaled tyre forces, plus each wheel's F_x.
   static MeasurementVector predict(const est::VehicleParams<Scalar>& vehicle,
