@@ -1,7 +1,10 @@
 // mu_sim: runs one scenario file through the truth plant, the sensors and the bus, and writes
-//   DIR/<scenario>_<mode>.log        candump -L log of the ECU's input frames (interface can0)
-//   DIR/<scenario>_<mode>_truth.csv  ground truth every 10 ms
-//   DIR/<scenario>_<mode>_faults.csv every injected bus fault
+//   DIR/<stem>.log        candump -L log of the ECU's input frames (interface can0)
+//   DIR/<stem>_truth.csv  ground truth every 10 ms
+//   DIR/<stem>_faults.csv every injected bus fault
+// with <stem> = <scenario>_<mode> for the default car (c_class) and <scenario>_<car>_<mode> for the others:
+// the car joins the scenario part, so tools that split a stem into scenario and mode (mu_eval) keep working
+// and label the row with the car. The scenario's "vehicle" overrides apply on top of the car.
 // Exit codes: 0 done, 1 the run failed (a file could not be written), 2 bad command line or scenario.
 
 #include <cerrno>
@@ -19,6 +22,7 @@
 #include <vector>
 
 #include "hal/stdio_stream.hpp"
+#include "plant/cars.hpp"
 #include "scenario/run.hpp"
 #include "scenario/scenario.hpp"
 
@@ -29,8 +33,8 @@ constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
 
 constexpr const char* kUsage =
-    "usage: mu_sim SCENARIO.json --road-mode consistent|lmu_scaled|kiencke --out-dir DIR [--seed N] "
-    "[--no-faults]\n";
+    "usage: mu_sim SCENARIO.json --road-mode consistent|lmu_scaled|kiencke --out-dir DIR "
+    "[--car c_class|rwd_saloon|suv] [--seed N] [--no-faults]\n";
 
 // A command-line or input problem: reported with the usage hint, exit code 2.
 class UsageError : public std::runtime_error {
@@ -40,6 +44,7 @@ class UsageError : public std::runtime_error {
 
 struct Arguments {
   std::string scenario_path;
+  mu::sim::Car car = mu::sim::Car::kCClass;
   mu::sim::RoadMode road_mode = mu::sim::RoadMode::kConsistent;
   std::string out_dir;
   std::optional<std::uint64_t> seed;
@@ -65,6 +70,23 @@ mu::sim::RoadMode parse_road_mode(const std::string& text) {
   return mode;
 }
 
+mu::sim::Car parse_car(const std::string& text) {
+  mu::sim::Car car{};
+  if (!mu::sim::car_from_name(text, car)) {
+    throw UsageError("--car: \"" + text + "\" is not one of c_class, rwd_saloon, suv");
+  }
+  return car;
+}
+
+// The scenario and, unless it is the default C-class, the car, then the road mode.
+std::string output_stem(const mu::sim::Scenario& scenario, const Arguments& arguments) {
+  std::string stem = scenario.name + "_";
+  if (arguments.car != mu::sim::Car::kCClass) {
+    stem += std::string(mu::sim::car_name(arguments.car)) + "_";
+  }
+  return stem + mu::sim::road_mode_name(arguments.road_mode);
+}
+
 Arguments parse_arguments(int argc, char** argv) {
   Arguments arguments;
   bool have_mode = false;
@@ -80,6 +102,8 @@ Arguments parse_arguments(int argc, char** argv) {
     if (word == "--road-mode") {
       arguments.road_mode = parse_road_mode(value());
       have_mode = true;
+    } else if (word == "--car") {
+      arguments.car = parse_car(value());
     } else if (word == "--out-dir") {
       arguments.out_dir = value();
     } else if (word == "--seed") {
@@ -154,7 +178,7 @@ int run(const Arguments& arguments) {
   if (error) {
     throw UsageError("cannot create " + out_dir.string() + ": " + error.message());
   }
-  const std::string stem = scenario.name + "_" + mu::sim::road_mode_name(arguments.road_mode);
+  const std::string stem = output_stem(scenario, arguments);
   const std::filesystem::path log_path = out_dir / (stem + ".log");
   const std::filesystem::path truth_path = out_dir / (stem + "_truth.csv");
   const std::filesystem::path faults_path = out_dir / (stem + "_faults.csv");
@@ -167,6 +191,7 @@ int run(const Arguments& arguments) {
 
   ProgressReporter progress(stem);
   mu::sim::RunOptions options;
+  options.car = arguments.car;
   options.road_mode = arguments.road_mode;
   options.seed = arguments.seed;
   options.faults = arguments.faults;

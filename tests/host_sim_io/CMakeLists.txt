@@ -24,7 +24,7 @@ mu_add_simio_gtest(simio_run_test
 target_compile_definitions(simio_run_test PRIVATE MU_SCENARIO_LIBRARY_DIR="${MU_SCENARIO_LIBRARY_DIR}")
 
 # mu_sim's command line: exit codes, messages, output files, determinism across processes.
-foreach(case bad_input determinism road_modes)
+foreach(case bad_input determinism road_modes cars)
   add_test(NAME simio.mu_sim_cli.${case}
     COMMAND ${CMAKE_COMMAND} -DMU_SIM=$<TARGET_FILE:mu_sim> -DLIBRARY=${MU_SCENARIO_LIBRARY_DIR}
             -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/cli -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_${case} -DCASE=${case}

@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scenario/scenario_build.hpp"
+
 namespace mu::sim {
 namespace {
 
@@ -302,6 +304,24 @@ TEST(ScenarioFile, SensorErrorsAreConvertedToTheCanUnits) {
   EXPECT_DOUBLE_EQ(scenario.sensors.lat_accel_mps2.noise_std, SensorConfig{}.lat_accel_mps2.noise_std);
   document["sensors"]["rolling_radius_error"]["value"] = {1, 2};
   EXPECT_EQ(rejection(document), "bad.json: sensors.rolling_radius_error: needs 4 values (FL, FR, RL, RR)");
+}
+
+// "vehicle" overrides the chosen car: a drive layout only when it is given, ABS always.
+TEST(ScenarioFile, VehicleOverridesApplyOnTopOfTheCar) {
+  nlohmann::json document = minimal();
+  const Scenario plain = parse_scenario_text(document.dump(), "minimal.json");
+  EXPECT_EQ(vehicle_params(plain, Car::kSuv).drive_layout, DriveLayout::kAllWheelDrive);
+  EXPECT_TRUE(vehicle_params(plain, Car::kSuv).abs.enabled);
+  document["vehicle"] = {{"abs", false}};
+  const Scenario no_abs = parse_scenario_text(document.dump(), "minimal.json");
+  EXPECT_FALSE(no_abs.vehicle.drive_layout.has_value());
+  EXPECT_EQ(vehicle_params(no_abs, Car::kRwdSaloon).drive_layout, DriveLayout::kRearWheelDrive);
+  EXPECT_FALSE(vehicle_params(no_abs, Car::kRwdSaloon).abs.enabled);
+  document["vehicle"]["drive_layout"] = "front_wheel_drive";
+  const Scenario fwd = parse_scenario_text(document.dump(), "minimal.json");
+  const PlantVehicleParams suv = vehicle_params(fwd, Car::kSuv);
+  EXPECT_EQ(suv.drive_layout, DriveLayout::kFrontWheelDrive);
+  EXPECT_EQ(suv.mass, car_params(Car::kSuv).mass);
 }
 
 TEST(RoadModeNames, RoundTrip) {

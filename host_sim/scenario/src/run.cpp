@@ -102,7 +102,7 @@ SensorTruth sensor_truth(const PlantTruth& truth) {
 }
 
 RunSummary run_scenario(const Scenario& scenario, const RunOptions& options, const RunSinks& sinks) {
-  const PlantVehicleParams params = vehicle_params(scenario);
+  const PlantVehicleParams params = vehicle_params(scenario, options.car);
   Plant plant(params, road_map(scenario), options.road_mode, initial_state(scenario));
   const std::unique_ptr<Driver> driver = make_driver(scenario, params);
   Bus bus(scenario, options.seed.value_or(scenario.seed), options.faults, sinks);

@@ -39,9 +39,9 @@ double initial_curvature(const PathSpec& spec) {
 
 }  // namespace
 
-PlantVehicleParams vehicle_params(const Scenario& scenario) {
-  PlantVehicleParams params;
-  params.drive_layout = scenario.vehicle.drive_layout;
+PlantVehicleParams vehicle_params(const Scenario& scenario, Car car) {
+  PlantVehicleParams params = car_params(car);
+  params.drive_layout = scenario.vehicle.drive_layout.value_or(params.drive_layout);
   params.abs.enabled = scenario.vehicle.abs;
   return params;
 }

@@ -90,11 +90,13 @@ std::optional<est::RoadId> optional_surface(ObjectReader& reader) {
 
 VehicleSpec parse_vehicle(ObjectReader reader) {
   VehicleSpec vehicle;
-  const std::string layout =
-      reader.choice("drive_layout", {"front_wheel_drive", "rear_wheel_drive", "all_wheel_drive"});
-  vehicle.drive_layout = layout == "front_wheel_drive"  ? DriveLayout::kFrontWheelDrive
-                         : layout == "rear_wheel_drive" ? DriveLayout::kRearWheelDrive
-                                                        : DriveLayout::kAllWheelDrive;
+  if (reader.has("drive_layout")) {
+    const std::string layout =
+        reader.choice("drive_layout", {"front_wheel_drive", "rear_wheel_drive", "all_wheel_drive"});
+    vehicle.drive_layout = layout == "front_wheel_drive"  ? DriveLayout::kFrontWheelDrive
+                           : layout == "rear_wheel_drive" ? DriveLayout::kRearWheelDrive
+                                                          : DriveLayout::kAllWheelDrive;
+  }
   vehicle.abs = reader.boolean("abs");
   reader.finish();
   return vehicle;

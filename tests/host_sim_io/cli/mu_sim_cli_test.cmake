@@ -1,7 +1,8 @@
 # Command-line checks of mu_sim, run by ctest:
 #   cmake -DMU_SIM=<exe> -DLIBRARY=<scenario dir> -DDATA=<this dir> -DWORK=<scratch dir> -DCASE=<case> -P <this>
 # Cases: bad_input (exit code 2 and the message), determinism (byte-identical outputs, seed changes the log),
-# road_modes (one output set per mode, --no-faults).
+# road_modes (one output set per mode, --no-faults), cars (--car names the outputs, c_class keeps the old
+# names and outputs).
 
 function(run_sim result_var stderr_var)
   execute_process(COMMAND ${MU_SIM} ${ARGN} RESULT_VARIABLE result ERROR_VARIABLE error OUTPUT_QUIET)
@@ -42,6 +43,8 @@ if(CASE STREQUAL "bad_input")
   expect_rejected("--seed: \"-3\" is not a non-negative decimal integer"
                   ${straight} --road-mode consistent --out-dir ${WORK} --seed -3)
   expect_rejected("--seed needs a value" ${straight} --road-mode consistent --out-dir ${WORK} --seed)
+  expect_rejected("--car: \"truck\" is not one of c_class, rwd_saloon, suv"
+                  ${straight} --road-mode consistent --out-dir ${WORK} --car truck)
   expect_rejected("${WORK}/none.json: cannot open the file" ${WORK}/none.json --road-mode consistent --out-dir ${WORK})
 elseif(CASE STREQUAL "determinism")
   expect_ok(${straight} --road-mode consistent --out-dir ${WORK}/a)
@@ -77,6 +80,25 @@ elseif(CASE STREQUAL "road_modes")
                           ${WORK}/iso7401_step_steer_kiencke_truth.csv RESULT_VARIABLE differ)
   if(NOT differ)
     message(FATAL_ERROR "the road mode did not change the truth")
+  endif()
+elseif(CASE STREQUAL "cars")
+  expect_ok(${straight} --road-mode consistent --out-dir ${WORK}/default --no-faults)
+  expect_ok(${straight} --road-mode consistent --out-dir ${WORK}/c_class --no-faults --car c_class)
+  expect_ok(${straight} --road-mode consistent --out-dir ${WORK}/suv --no-faults --car suv)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/default/paper_straight_braking_consistent_truth.csv
+                          ${WORK}/c_class/paper_straight_braking_consistent_truth.csv RESULT_VARIABLE differ)
+  if(differ)
+    message(FATAL_ERROR "--car c_class differs from the default car")
+  endif()
+  foreach(suffix .log _truth.csv _faults.csv)
+    if(NOT EXISTS ${WORK}/suv/paper_straight_braking_suv_consistent${suffix})
+      message(FATAL_ERROR "no ${WORK}/suv/paper_straight_braking_suv_consistent${suffix}")
+    endif()
+  endforeach()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/default/paper_straight_braking_consistent_truth.csv
+                          ${WORK}/suv/paper_straight_braking_suv_consistent_truth.csv RESULT_VARIABLE differ)
+  if(NOT differ)
+    message(FATAL_ERROR "the car did not change the truth")
   endif()
 else()
   message(FATAL_ERROR "unknown CASE ${CASE}")

@@ -1,7 +1,7 @@
 #pragma once
 // One simulator run: the plant under the scenario's driver at 1 ms, the sensors and the bus with the
 // scenario's faults, writing the candump log, the truth CSV and the fault CSV. Deterministic: the same
-// scenario, road mode and seed give byte-identical outputs.
+// scenario, car, road mode and seed give byte-identical outputs.
 
 #include <cstddef>
 #include <cstdint>
@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "hal/byte_stream.hpp"
+#include "plant/cars.hpp"
 #include "plant/truth.hpp"
 #include "scenario/scenario.hpp"
 #include "sensors/sensor_model.hpp"
@@ -16,6 +17,7 @@
 namespace mu::sim {
 
 struct RunOptions {
+  Car car = Car::kCClass;
   RoadMode road_mode = RoadMode::kConsistent;
   std::optional<std::uint64_t> seed;  // replaces the scenario's seed
   bool faults = true;                 // false: the scenario's fault list is ignored

@@ -27,8 +27,9 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Overrides on top of the car mu_sim simulates (plant/cars.hpp).
 struct VehicleSpec {
-  DriveLayout drive_layout = DriveLayout::kFrontWheelDrive;
+  std::optional<DriveLayout> drive_layout;  // absent: the car's own
   bool abs = true;
 };
 

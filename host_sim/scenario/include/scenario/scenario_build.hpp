@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "plant/cars.hpp"
 #include "plant/driver.hpp"
 #include "plant/road_map.hpp"
 #include "plant/truth.hpp"
@@ -11,7 +12,8 @@
 
 namespace mu::sim {
 
-PlantVehicleParams vehicle_params(const Scenario& scenario);
+// The car's parameters with the scenario's vehicle overrides (drive layout, ABS) on top.
+PlantVehicleParams vehicle_params(const Scenario& scenario, Car car);
 RoadMap road_map(const Scenario& scenario);
 // At the origin heading along x at the initial speed; on a path that starts with a curve, already at the
 // curve's yaw rate, so the run does not begin with a yaw transient the scenario did not ask for.
