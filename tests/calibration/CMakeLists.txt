@@ -14,3 +14,10 @@ mu_add_gtest(calibration_test
 target_compile_definitions(calibration_test PRIVATE
   MU_DEFAULT_CALIBRATION_FILE="${PROJECT_SOURCE_DIR}/firmware/calibration/c_class_default.json"
   MU_WRITE_DEFAULT_CALIBRATION="$<TARGET_FILE:calibration_write_default>")
+
+# The calibration files of the plant's other cars, checked against the plant's parameters.
+mu_add_gtest(calibration_car_files_test
+  SOURCES test_car_files.cpp
+  LIBS mu_calibration_json mu_plant)
+target_compile_definitions(calibration_car_files_test PRIVATE
+  MU_CALIBRATION_DIR="${PROJECT_SOURCE_DIR}/firmware/calibration")

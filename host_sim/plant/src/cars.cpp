@@ -8,11 +8,17 @@ namespace {
 
 constexpr Car kCars[] = {Car::kCClass, Car::kRwdSaloon, Car::kSuv};
 
+// Each car's ECU calibration (firmware/calibration/<name>.json) takes, as c_class_default.json does for the
+// C-class (vehicle_params.hpp), the weighed and measured values equal to the plant (mass, axle positions,
+// rolling radius, steering ratio, drag area, rolling resistance) and the uncertain ones a plausible bit off,
+// as noted per car below ("ECU ..."); the tyre set and every tuning value stay the C-class's.
+
 // A light rear-wheel-drive saloon: a compact front-engined saloon of 1980s layout (2.57 m wheelbase,
 // 1.42 m tracks, 14-inch wheels), 1250 kg with the driver, 51 % of it on the front axle.
 //   * yaw_inertia 1800 kg m^2: 0.87 m a b, a dynamic index typical of a saloon with its engine behind the
 //     front axle; the ECU calibration takes 1700 (the sprung body only, as the C-class does).
 //   * cg_height 0.52 m (ECU 0.50): a saloon body over a low-set drivetrain.
+//   * track_front 1.42 m / track_rear 1.43 m (ECU 1.41 / 1.42, the brochure's).
 //   * roll gradient 5.0 deg/g and pitch gradient 1.6 deg/g, softer than the C-class as older saloons are;
 //     modes at 1.5 and 1.7 Hz with damping ratios 0.4 and 0.5 (same formulas as vehicle_params.hpp).
 //   * roll_stiffness_front_share 0.55 (ECU 0.5): the front bar of a near-50/50 car tuned to understeer.
@@ -63,6 +69,7 @@ PlantVehicleParams rwd_saloon() {
 //   * yaw_inertia 4400 kg m^2: 0.89 m a b (ECU 4100, the sprung body only).
 //   * cg_height 0.70 m (ECU 0.66): a tall body on a frame; roof load and passengers move it most of all
 //     the cars, so the ECU's value is the furthest off.
+//   * track_front 1.63 m / track_rear 1.64 m (ECU 1.62 / 1.62).
 //   * roll gradient 6.5 deg/g and pitch gradient 2.0 deg/g; modes at 1.3 and 1.5 Hz with damping ratios
 //     0.4 and 0.5.
 //   * roll_stiffness_front_share 0.60 (ECU 0.5): a stiff front bar keeps a high-CG car understeering.
