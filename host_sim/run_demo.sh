@@ -6,11 +6,15 @@
 #   MU_DEMO_OUT=DIR        where logs, tables and plots go (default build/demo)
 #   MU_ROAD_MODES="M ..."  consistent (default), lmu_scaled, kiencke
 #   MU_SCENARIOS=all       every scenario of host_sim/scenario/library (default: the paper's four)
+#   MU_CARS="C ..."        c_class (default), rwd_saloon, suv (host_sim/plant/include/plant/cars.hpp); each
+#                          car's ECU runs with its calibration firmware/calibration/<car>.json (the C-class:
+#                          c_class_default.json), and its rows carry the car after the scenario name
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${MU_JOBS:-$(nproc)}
 out=${MU_DEMO_OUT:-build/demo}
 read -r -a modes <<<"${MU_ROAD_MODES:-consistent}"
+read -r -a cars <<<"${MU_CARS:-c_class}"
 if [[ "${MU_SCENARIOS:-paper}" == all ]]; then
   scenarios=()
   for file in host_sim/scenario/library/*.json; do scenarios+=("$(basename "$file" .json)"); done
@@ -26,15 +30,22 @@ bin=build/host
 mkdir -p "$out/logs"
 
 eval_args=()
+for car in "${cars[@]}"; do
+# mu_sim's file stem: the car joins the scenario's name unless it is the default C-class.
+if [[ "$car" == c_class ]]; then car_part="" calib=firmware/calibration/c_class_default.json
+else car_part="_$car" calib="firmware/calibration/$car.json"; fi
 for mode in "${modes[@]}"; do
 for scenario in "${scenarios[@]}"; do
-  stem="${scenario}_${mode}"
-  echo "=== $scenario ($mode): simulate, replay through mu_ecu and the baseline ==="
-  "$bin/host_sim/tools/mu_sim" "host_sim/scenario/library/$scenario.json" --road-mode "$mode" --out-dir "$out/logs"
-  "$bin/firmware/host/mu_ecu" --replay "$out/logs/$stem.log" --out "$out/logs/${stem}_ecu.log" --quiet
-  "$bin/host_sim/baseline/mu_baseline" "$out/logs/$stem.log" --out "$out/logs/${stem}_baseline.log" --estimator baseline
+  stem="${scenario}${car_part}_${mode}"
+  echo "=== $scenario ($mode, $car): simulate, replay through mu_ecu and the baseline ==="
+  "$bin/host_sim/tools/mu_sim" "host_sim/scenario/library/$scenario.json" --road-mode "$mode" --car "$car" \
+    --out-dir "$out/logs"
+  "$bin/firmware/host/mu_ecu" --replay "$out/logs/$stem.log" --calib "$calib" --out "$out/logs/${stem}_ecu.log" --quiet
+  "$bin/host_sim/baseline/mu_baseline" "$out/logs/$stem.log" --calibration "$calib" \
+    --out "$out/logs/${stem}_baseline.log" --estimator baseline
   eval_args+=(--truth "$out/logs/${stem}_truth.csv" --log "$out/logs/${stem}_ecu.log" --estimator ecu
               --truth "$out/logs/${stem}_truth.csv" --log "$out/logs/${stem}_baseline.log" --estimator baseline)
+done
 done
 done
 
