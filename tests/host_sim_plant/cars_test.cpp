@@ -11,8 +11,11 @@
 
 #include "estimator/magic_formula.hpp"
 #include "plant/cars.hpp"
+#include "plant/driver.hpp"
+#include "plant/plant.hpp"
 #include "plant/tyre_sets.hpp"
 #include "plant/vehicle_params.hpp"
+#include "plant_test_support.hpp"
 
 namespace mu::sim {
 namespace {
@@ -133,6 +136,61 @@ TEST(plant, CarsHaveTheirLayoutsAndTheCClassIsTheDefault) {
   EXPECT_EQ(suv.drive_layout, DriveLayout::kAllWheelDrive);
   EXPECT_GE(suv.mass, 2100.0);
   EXPECT_GE(suv.cg_height, 0.65);
+}
+
+// Full ABS braking from 20 m/s on mu 0.8: each car decelerates at mu g (its drag adds under 1 %) with every
+// wheel held at the target slip, the SUV's high CG and front-biased brakes included.
+TEST(plant, EveryCarBrakesAtMuGUnderAbs) {
+  constexpr double kMu = 0.8;
+  for (const Car car : {Car::kRwdSaloon, Car::kSuv}) {
+    SCOPED_TRACE(car_name(car));
+    const PlantVehicleParams p = car_params(car);
+    Plant plant(p, RoadMap(kMu), RoadMode::kConsistent, test::rolling_straight(20.0));
+    ManoeuvreDriver driver(p, std::nullopt, nullptr,
+                           {{0.2, INFINITY, LongitudinalAction::kDecelerate, 1.5 * kMu * kGravity}});
+    double t_start = -1.0;
+    double slip_sum = 0.0;
+    int samples = 0;
+    const bool reached = test::step_until(
+        plant, driver, 30.0, [](const PlantTruth& t) { return test::speed_of(t) < 5.0; },
+        [&](const PlantTruth& t) {
+          if (t_start < 0.0 && test::speed_of(t) < 18.0) {
+            t_start = t.time_s;
+          }
+          if (t_start >= 0.0) {
+            for (const WheelTruth& w : t.wheel) {
+              slip_sum -= w.kappa;
+            }
+            ++samples;
+          }
+        });
+    ASSERT_TRUE(reached);
+    const double deceleration = (18.0 - test::speed_of(plant.truth())) / (plant.truth().time_s - t_start);
+    EXPECT_NEAR(deceleration, kMu * kGravity, 0.05 * kMu * kGravity);
+    EXPECT_NEAR(slip_sum / (4.0 * samples), p.abs.target_slip, 0.01);
+  }
+}
+
+// Full throttle on ice: the saloon's traction control holds the rear wheels at its target slip and the car
+// straight; without it the rear wheels spin up.
+TEST(plant, TractionControlHoldsTheDriveSlipOnIce) {
+  for (const bool enabled : {true, false}) {
+    SCOPED_TRACE(enabled);
+    PlantVehicleParams p = car_params(Car::kRwdSaloon);
+    p.traction_control.enabled = enabled;
+    Plant plant(p, RoadMap(0.1), RoadMode::kConsistent, test::rolling_straight(10.0));
+    ManoeuvreDriver driver(p, std::nullopt, nullptr, {{0.2, INFINITY, LongitudinalAction::kAccelerate, 3.0}});
+    test::step_until(plant, driver, 3.0, [](const PlantTruth&) { return false; });
+    const PlantTruth& t = plant.truth();
+    const double rear_slip = 0.5 * (t.wheel[kRearLeft].kappa + t.wheel[kRearRight].kappa);
+    if (enabled) {
+      EXPECT_NEAR(rear_slip, p.traction_control.target_slip, 0.02);
+      EXPECT_LT(std::abs(t.yaw_rate), 0.01);
+      EXPECT_NEAR(t.ax, 0.1 * kGravity * p.cg_to_front_axle / p.wheelbase(), 0.3);
+    } else {
+      EXPECT_GT(rear_slip, 0.5);
+    }
+  }
 }
 
 }  // namespace

@@ -21,7 +21,9 @@ constexpr Car kCars[] = {Car::kCClass, Car::kRwdSaloon, Car::kSuv};
 //   * track_front 1.42 m / track_rear 1.43 m (ECU 1.41 / 1.42, the brochure's).
 //   * roll gradient 5.0 deg/g and pitch gradient 1.6 deg/g, softer than the C-class as older saloons are;
 //     modes at 1.5 and 1.7 Hz with damping ratios 0.4 and 0.5 (same formulas as vehicle_params.hpp).
-//   * roll_stiffness_front_share 0.55 (ECU 0.5): the front bar of a near-50/50 car tuned to understeer.
+//   * roll_stiffness_front_share 0.68 (ECU 0.5): with equal tyres on a near-50/50 car the static balance
+//     is about neutral, so the limit understeer comes from a stiff front bar, as production RWD saloons
+//     are set up (at 0.55 the saloon spun out of the ISO 3888-2 lane change at 70 km/h).
 //   * rolling radius 0.32 m: a 185/80R14 is 0.326 m unloaded (0.1778 m rim + 0.148 m sidewall); a radial
 //     tyre rolls about 2 % below it.
 //   * wheel inertias 0.8 front / 1.0 rear kg m^2 (ECU 0.8): a 14-inch steel wheel with its tyre; a driven
@@ -30,6 +32,8 @@ constexpr Car kCars[] = {Car::kCClass, Car::kRwdSaloon, Car::kSuv};
 //   * brakes 66 % front: the front axle's load share at 0.8 g (0.51 + 0.8 h / L = 0.67), slightly under it
 //     so that the rear axle still brakes its part on a low-mu road.
 //   * Cd 0.38 on 1.9 m^2; steering ratio 18; 85 kW and 2500 Nm at the wheels in first gear.
+//   * traction control (vehicle_params.hpp): the rear axle carries only 49 % of the car, so without it
+//     the 0.5 m/s^2 throttle pulses on ice spin the rear wheels and then the car.
 PlantVehicleParams rwd_saloon() {
   PlantVehicleParams p;
   p.mass = 1250.0;
@@ -42,7 +46,7 @@ PlantVehicleParams rwd_saloon() {
   p.roll_inertia = 800.0;
   p.roll_stiffness = 80000.0;
   p.roll_damping = 6100.0;
-  p.roll_stiffness_front_share = 0.55;
+  p.roll_stiffness_front_share = 0.68;
   p.pitch_inertia = 2000.0;
   p.pitch_stiffness = 235000.0;
   p.pitch_damping = 21400.0;
@@ -61,6 +65,7 @@ PlantVehicleParams rwd_saloon() {
   p.max_drive_power = 85000.0;
   p.brake_front_share = 0.66;
   p.max_brake_torque = 2500.0;
+  p.traction_control.enabled = true;
   return p;
 }
 
@@ -80,7 +85,8 @@ PlantVehicleParams rwd_saloon() {
 //     damping doubled with the slip stiffnesses at the static load (about twice the 205/60R15's).
 //   * permanent all-wheel drive, 40 % front; brakes 72 % front, the front axle's load share at 0.8 g
 //     (0.53 + 0.8 h / L = 0.72), as the high CG moves more load forward.
-//   * Cd 0.38 on 2.9 m^2; steering ratio 17; 200 kW and 5000 Nm at the wheels in first gear.
+//   * Cd 0.38 on 2.9 m^2; steering ratio 17; 200 kW and 5000 Nm at the wheels in first gear; traction
+//     control, as the open differentials otherwise spin an unloaded inside wheel at the cornering limit.
 PlantVehicleParams suv() {
   PlantVehicleParams p;
   p.mass = 2350.0;
@@ -113,6 +119,7 @@ PlantVehicleParams suv() {
   p.max_drive_power = 200000.0;
   p.brake_front_share = 0.72;
   p.max_brake_torque = 5000.0;
+  p.traction_control.enabled = true;
   return p;
 }
 

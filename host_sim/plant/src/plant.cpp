@@ -99,6 +99,7 @@ Plant::Plant(const PlantVehicleParams& params, RoadMap road, RoadMode mode, cons
       mode_(mode),
       reference_tyre_(params.tyre),
       abs_(params),
+      tcs_(params),
       state_{},
       truth_{} {
   params_.validate();
@@ -279,8 +280,9 @@ void Plant::step(const DriverCommand& command) {
   Inputs in = inputs_for(command);
   const double vx_rate = truth_.ax + truth_.vy * truth_.yaw_rate;
   for (std::size_t i = 0; i < kWheelCount; ++i) {
+    in.drive_torque[i] = tcs_.modulate(i, command.drive_torque[i], truth_.wheel[i], vx_rate);
     in.brake_torque[i] =
-        abs_.modulate(i, command.brake_torque[i], command.drive_torque[i], truth_.wheel[i], vx_rate);
+        abs_.modulate(i, command.brake_torque[i], in.drive_torque[i], truth_.wheel[i], vx_rate);
   }
   const double h = kPlantStepS;
   const State k1 = evaluate(state_, in).rate;

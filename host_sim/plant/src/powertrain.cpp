@@ -77,4 +77,32 @@ double AntiLockBrakes::modulate(std::size_t wheel, double requested, double driv
   return std::clamp(slip_limited, 0.0, requested);
 }
 
+TractionControl::TractionControl(const PlantVehicleParams& params)
+    : tcs_(params.traction_control),
+      radius_(params.rolling_radius),
+      rolling_resistance_(params.rolling_resistance),
+      inertia_{wheel_inertia(params, kFrontLeft), wheel_inertia(params, kFrontRight),
+               wheel_inertia(params, kRearLeft), wheel_inertia(params, kRearRight)} {}
+
+// The same wheel-spin balance as AntiLockBrakes::modulate, solved for the drive torque that keeps
+// omega = v (1 + s*) / R on an accelerating car (no brake torque while driving).
+double TractionControl::modulate(std::size_t wheel, double requested, const WheelTruth& state,
+                                 double longitudinal_acceleration) const {
+  const double speed = state.centre_speed_x;
+  const double travel = speed < 0.0 ? -1.0 : 1.0;
+  const double along_travel = travel * requested;
+  if (!tcs_.enabled || !(along_travel > 0.0) || std::abs(speed) < tcs_.min_speed) {
+    return requested;
+  }
+  const double inertia = inertia_[wheel];
+  const double driving_slip = state.kappa * travel;
+  const double wheel_acceleration_torque =
+      inertia * longitudinal_acceleration * (1.0 + tcs_.target_slip) / radius_;
+  const double hold =
+      travel * (radius_ * state.fx + wheel_acceleration_torque) + rolling_resistance_ * state.fz * radius_;
+  const double gain = inertia * std::abs(speed) / (radius_ * tcs_.response_time);
+  const double slip_limited = hold + gain * (tcs_.target_slip - driving_slip);
+  return travel * std::clamp(slip_limited, 0.0, along_travel);
+}
+
 }  // namespace mu::sim

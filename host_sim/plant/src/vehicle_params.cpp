@@ -66,6 +66,10 @@ void PlantVehicleParams::validate() const {
   require(abs.target_slip > 0.0 && abs.target_slip < 1.0, "abs.target_slip", abs.target_slip, "in (0, 1)");
   require_non_negative("abs.min_speed", abs.min_speed);
   require_positive("abs.response_time", abs.response_time);
+  require(traction_control.target_slip > 0.0 && traction_control.target_slip < 1.0,
+          "traction_control.target_slip", traction_control.target_slip, "in (0, 1)");
+  require_non_negative("traction_control.min_speed", traction_control.min_speed);
+  require_positive("traction_control.response_time", traction_control.response_time);
   require_positive("tyre.fnomin", tyre.fnomin);
 }
 

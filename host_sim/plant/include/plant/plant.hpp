@@ -81,6 +81,7 @@ class Plant {
   est::MagicFormula2006<double> reference_tyre_;
   std::vector<SurfaceTyre> surface_tyres_;  // one per road surface, same order as the road map's
   AntiLockBrakes abs_;
+  TractionControl tcs_;
   State state_;
   PlantTruth truth_;
 };

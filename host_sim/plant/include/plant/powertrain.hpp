@@ -1,7 +1,8 @@
 #pragma once
 // Powertrain and brakes between a driver's demand and the wheels: the drive torque split of the drive
 // layout (open differentials, so each axle's torque is shared equally left and right), the front/rear
-// brake balance, and the ABS the plant applies to the requested brake torques.
+// brake balance, the ABS the plant applies to the requested brake torques and the traction control it
+// applies to the requested drive torques.
 
 #include <array>
 #include <cstddef>
@@ -33,6 +34,25 @@ class AntiLockBrakes {
 
  private:
   AbsParams abs_;
+  double radius_;
+  double rolling_resistance_;
+  std::array<double, 4> inertia_;
+};
+
+// Per-wheel drive-slip control, stateless and ideal like AntiLockBrakes: each plant step it computes the
+// drive torque that steers the driving slip to the target within the response time and applies the
+// smaller of that and the request.
+class TractionControl {
+ public:
+  explicit TractionControl(const PlantVehicleParams& params);
+
+  // requested: the driver's drive torque on this wheel (signed, < 0 in reverse); longitudinal_acceleration:
+  // dvx/dt of the body, for the feed-forward of the wheel's own acceleration.
+  double modulate(std::size_t wheel, double requested, const WheelTruth& state,
+                  double longitudinal_acceleration) const;
+
+ private:
+  TractionControlParams tcs_;
   double radius_;
   double rolling_resistance_;
   std::array<double, 4> inertia_;

@@ -40,6 +40,17 @@ struct AbsParams {
   double response_time = 0.02;  // [s] time constant of the slip loop
 };
 
+// A drive-slip controller per driven wheel, the mirror of the ABS: it limits the drive torque the driver
+// requests so that the driving slip stays near the target, as a production traction control does. Off by
+// default: the C-class as first modelled has none, and its front drive on a front-heavy car keeps the drive
+// slip low in the library's scenarios; the other cars (cars.hpp) carry one.
+struct TractionControlParams {
+  bool enabled = false;
+  double target_slip = 0.10;    // driving slip held, (omega R - v) / v [-]
+  double min_speed = 1.0;       // [m/s] below it the slip is not defined well enough to control
+  double response_time = 0.02;  // [s] time constant of the slip loop
+};
+
 struct PlantVehicleParams {
   // Body (ISO 8855 axes at the CG).
   double mass = 1412.0;             // [kg] total
@@ -90,6 +101,7 @@ struct PlantVehicleParams {
   double brake_front_share = 0.7;     // front share of the brake torque [-]
   double max_brake_torque = 3500.0;   // per wheel [Nm]
   AbsParams abs;
+  TractionControlParams traction_control;
 
   double wheelbase() const { return cg_to_front_axle + cg_to_rear_axle; }
   // Translational mass plus the wheels' spin inertia referred to the ground, for acceleration feed-forward.
