@@ -6,7 +6,8 @@
 //           [--scenario NAME] [--road-mode NAME] [--log-time-offset SECONDS]
 //
 // Each --truth starts a run; the run options after it apply to that run. Scenario and road mode default to
-// what mu_sim's file name says (<scenario>_<mode>_truth.csv), and <scenario>_<mode>_faults.csv next to
+// what mu_sim's file name says (<scenario>_<mode>_truth.csv; for a car other than the C-class the scenario
+// part is <scenario>_<car>, so the rows carry the car), and <scenario>_<mode>_faults.csv next to
 // the truth is used when --faults is not given. Writes DIR/results.csv and DIR/results.md (all rows of
 // the CSV, so that several calls can build one table with --append) and DIR/plots/*.png, and prints the
 // Markdown table. Exit codes: 0 done, 1 a run could not be scored (the others are still written), 2 bad
