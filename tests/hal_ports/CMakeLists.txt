@@ -97,6 +97,10 @@ if(TARGET mu_ecu)
     --out ${out}/c.log STDERR "mu_ecu: calibration refused: [^\n]*vehicle.mass")
   hal_mu_ecu_cli(calibration_file EXIT 0 ARGS --calib ${PROJECT_SOURCE_DIR}/firmware/calibration/c_class_default.json
     --replay ${data}/malformed.log --out ${out}/calibrated.log STDERR "replay done")
+  foreach(car rwd_saloon suv)
+    hal_mu_ecu_cli(calibration_file_${car} EXIT 0 ARGS --calib ${PROJECT_SOURCE_DIR}/firmware/calibration/${car}.json
+      --replay ${data}/malformed.log --out ${out}/calibrated_${car}.log STDERR "replay done")
+  endforeach()
   hal_mu_ecu_cli(malformed_lines_reported EXIT 0 ARGS --replay ${data}/malformed.log --out ${out}/malformed.log
     STDERR "malformed.log:2: malformed line skipped \\([^)]+\\)\n[^\n]*malformed.log:4: malformed line skipped[^\n]*\n[^\n]*malformed.log:5: malformed line skipped[^\n]*\n.*3 malformed lines skipped")
   hal_mu_ecu_cli(status_per_log_second EXIT 0 ARGS --replay ${data}/malformed.log --out ${out}/status.log
