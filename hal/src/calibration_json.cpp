@@ -23,9 +23,9 @@ using Json = nlohmann::ordered_json;  // keeps the schema's order in the written
 
 // The loader must know every field. The sizes (LP64 layout) trip when Calibration gains or loses one:
 // then add it to or remove it from visit_calibration, and update the size here.
-static_assert(sizeof(est::Calibration<double>) == 688,
+static_assert(sizeof(est::Calibration<double>) == 720,
               "est::Calibration<double> changed: update visit_calibration in calibration_json.cpp");
-static_assert(sizeof(est::Calibration<float>) == 344,
+static_assert(sizeof(est::Calibration<float>) == 360,
               "est::Calibration<float> changed: update visit_calibration in calibration_json.cpp");
 
 // ---------------------------------------------------------------------------------------------- units
@@ -233,6 +233,9 @@ void visit_calibration(Visitor& root, Cal& c) {
   });
   root.section("tyre", [&c](auto& s) {
     s.choice("set", c.tyre, kTyreSets);
+    s.physical("nominal_load", c.tyre_nominal_load, kNewton, kPositive);
+    s.plain("slip_stiffness_scale", c.tyre_slip_stiffness_scale, kPositive);
+    s.plain("cornering_stiffness_scale", c.tyre_cornering_stiffness_scale, kPositive);
     s.choice("normaliser", c.normaliser, kNormalisers);
   });
   root.section("roads", [&c](auto& s) {
@@ -336,6 +339,8 @@ const char* validation_field(est::CalibrationError error) {
       return "status";
     case est::CalibrationError::kTimeStep:
       return "timing.nominal_dt";
+    case est::CalibrationError::kTyreNominalLoad:
+      return "tyre.nominal_load";
   }
   return "";
 }

@@ -10,7 +10,7 @@
 namespace mu::test {
 
 // The comparison must name every field; the size (LP64 layout) trips when Calibration gains or loses one.
-static_assert(sizeof(est::Calibration<double>) == 688, "Calibration changed: update compare_calibrations");
+static_assert(sizeof(est::Calibration<double>) == 720, "Calibration changed: update compare_calibrations");
 
 struct FieldComparison {
   std::size_t compared = 0;
@@ -63,6 +63,9 @@ FieldComparison compare_calibrations(const est::Calibration<Scalar>& a, const es
   MU_COMPARE_FIELD(motion.lateral_leak_time);
   MU_COMPARE_FIELD(motion.ins_lat_velocity_sd);
   MU_COMPARE_FIELD(tyre);
+  MU_COMPARE_FIELD(tyre_nominal_load);
+  MU_COMPARE_FIELD(tyre_slip_stiffness_scale);
+  MU_COMPARE_FIELD(tyre_cornering_stiffness_scale);
   MU_COMPARE_FIELD(normaliser);
   MU_COMPARE_FIELD(typical_roads);
   MU_COMPARE_FIELD(adjacent_road_margin);
@@ -171,6 +174,9 @@ est::Calibration<Scalar> every_field_changed() {
   c.motion.lateral_leak_time = S(0.8);
   c.motion.ins_lat_velocity_sd = S(0.03);
   c.tyre = est::TyreSet::kMf87;
+  c.tyre_nominal_load = S(5200);
+  c.tyre_slip_stiffness_scale = S(1.1);
+  c.tyre_cornering_stiffness_scale = S(1.3);
   c.normaliser = est::Normaliser::kAdjacentRoadPeak;
   c.typical_roads =
       static_cast<std::uint8_t>(est::Calibration<Scalar>::road_bit(est::RoadId::kDryCobblestone) |

@@ -1,7 +1,8 @@
 // firmware/calibration/<car>.json for the plant's other cars (host_sim/plant/include/plant/cars.hpp): the
 // loader accepts them; what an integrator weighs or measures on the car (mass, axle positions, rolling
-// radius, steering ratio, drag area, rolling resistance) equals the plant; the values that are hard to
-// know (yaw inertia, CG height, tracks, wheel inertia) are a plausible bit off, as for the C-class; and
+// radius, steering ratio, drag area, rolling resistance, and from the tyres' data their nominal load and
+// their stiffness per unit peak force against the estimator's set) equals the plant; the values that are hard
+// to know (yaw inertia, CG height, tracks, wheel inertia) are a plausible bit off, as for the C-class; and
 // nothing the estimator is tuned with, including its tyre set, differs from c_class_default.json.
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "calibration_compare.hpp"
+#include "estimator/magic_formula.hpp"
 #include "hal/calibration_json.hpp"
 #include "plant/cars.hpp"
 
@@ -18,6 +20,18 @@ namespace {
 
 using mu::est::Calibration;
 using mu::sim::Car;
+
+// Slip and cornering stiffness per unit peak force at the nominal load [1, 1/rad].
+struct NormalisedStiffness {
+  double slip;
+  double cornering;
+};
+NormalisedStiffness normalised_stiffness(const mu::est::Mf2006Coefficients<double>& coefficients) {
+  const mu::est::MagicFormula2006<double> tyre(coefficients);
+  const double fz = coefficients.fnomin * coefficients.lfzo;
+  const mu::est::SlipStiffness<double> k = tyre.slip_stiffness(fz);
+  return {k.longitudinal / (tyre.peak_mu_x(fz) * fz), k.cornering / (tyre.peak_mu_y(fz) * fz)};
+}
 
 Calibration<double> load(const std::string& file) {
   Calibration<double> loaded;
@@ -45,6 +59,11 @@ void expect_car_file(const std::string& file, Car car) {
   EXPECT_EQ(v.rolling_resistance, plant.rolling_resistance);
   EXPECT_EQ(ecu.aero_drag_area, plant.drag_area);
   EXPECT_EQ(ecu.air_density, plant.air_density);
+  EXPECT_NEAR(ecu.tyre_nominal_load, plant.tyre.fnomin * plant.tyre.lfzo, 1.0);  // to the newton
+  const NormalisedStiffness car_tyre = normalised_stiffness(plant.tyre);
+  const NormalisedStiffness set = normalised_stiffness(mu::est::pacejka2006_205_60r15<double>());
+  EXPECT_NEAR(ecu.tyre_slip_stiffness_scale, car_tyre.slip / set.slip, 0.001);
+  EXPECT_NEAR(ecu.tyre_cornering_stiffness_scale, car_tyre.cornering / set.cornering, 0.001);
 
   for (const double off : {offset(v.yaw_inertia, plant.yaw_inertia), offset(v.cg_height, plant.cg_height),
                            offset(v.track_front, plant.track_front), offset(v.track_rear, plant.track_rear),
@@ -64,7 +83,10 @@ void expect_car_file(const std::string& file, Car car) {
                                             "vehicle.wheel_inertia",
                                             "vehicle.steering_ratio",
                                             "vehicle.rolling_resistance",
-                                            "aero_drag_area"};
+                                            "aero_drag_area",
+                                            "tyre_nominal_load",
+                                            "tyre_slip_stiffness_scale",
+                                            "tyre_cornering_stiffness_scale"};
   const mu::test::FieldComparison comparison = mu::test::compare_calibrations(ecu, Calibration<double>{});
   for (const std::string& field : comparison.differing) {
     EXPECT_TRUE(car_fields.count(field) == 1) << field << " is tuning, not the car: keep the C-class's";

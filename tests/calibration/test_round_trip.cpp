@@ -35,7 +35,7 @@ void expect_every_field_changed() {
   ASSERT_EQ(mu::est::validate(changed), mu::est::CalibrationError::kNone);
   const mu::test::FieldComparison comparison = mu::test::compare_calibrations(changed, Calibration<Scalar>{});
   EXPECT_EQ(comparison.differing.size(), comparison.compared);
-  EXPECT_EQ(comparison.compared, 89u);
+  EXPECT_EQ(comparison.compared, 92u);
 }
 
 TEST(calibration, RoundTripOfDefaultsIsExactDouble) { expect_round_trip(Calibration<double>{}); }

@@ -21,6 +21,17 @@ enum class TyreSet : std::uint8_t {
   kMf87 = 1,         // Bakker, Nyborg & Pacejka SAE 870421 a/b set (method.md 4.2)
 };
 
+// Nominal load of both built-in sets [N]: FNOMIN of the 205/60R15 set; the SAE 870421 set is a
+// passenger-car tyre of the same class, fitted around the same design load.
+template <typename Scalar>
+constexpr Scalar kTyreSetNominalLoad = static_cast<Scalar>(4000.0L);
+// A road vehicle's tyre: from a small city car's (about 2 kN) to a heavy SUV's or van's (about 9 kN),
+// with margin [N].
+template <typename Scalar>
+constexpr Scalar kMinTyreNominalLoad = static_cast<Scalar>(1000.0L);
+template <typename Scalar>
+constexpr Scalar kMaxTyreNominalLoad = static_cast<Scalar>(15000.0L);
+
 // How equation (36) turns the per-wheel (mu_x, mu_y) into one mu_peak (method.md section 3).
 enum class FusionMode : std::uint8_t {
   kPeakAreaAtSlipAngle = 0,  // candidate A: reachable peak of the adjacent road at the current alpha
@@ -136,6 +147,13 @@ struct Calibration {
   VehicleParams<Scalar> vehicle{};
   MotionEstimatorParams<Scalar> motion{};
   TyreSet tyre = TyreSet::kPacejka2006;
+  // Nominal load F_z0 of the car's tyres [N] (tyre_model.hpp): the set is scaled to it by load similarity.
+  Scalar tyre_nominal_load = kTyreSetNominalLoad<Scalar>;
+  // The car's tyre's slip and cornering stiffness per unit peak force at its nominal load, relative to
+  // the set's (MF 2006 lambda_Kx, lambda_Ky; tyre_model.hpp) [-]. The 205/60R15 set: 17.8 and 11.6 per
+  // unit slip and per radian.
+  Scalar tyre_slip_stiffness_scale = Scalar(1);
+  Scalar tyre_cornering_stiffness_scale = Scalar(1);
   Normaliser normaliser = Normaliser::kMfOwnPeak;
   // Typical roads for the adjacent-road selection and the road class: bit (1 << RoadId) per road.
   // Default: the six of the paper, without dry cobblestone (method.md 1.3).
@@ -192,11 +210,18 @@ enum class CalibrationError : std::uint8_t {
   kStatus,
   kInputLimits,
   kTimeStep,
+  kTyreNominalLoad,
 };
 
 template <typename Scalar>
 inline constexpr std::uint8_t kDefaultTypicalRoadsPlusCobblestone = static_cast<std::uint8_t>(
     Calibration<Scalar>::kDefaultTypicalRoads | Calibration<Scalar>::road_bit(RoadId::kDryCobblestone));
+
+// Passenger-car and SUV tyres differ in stiffness per unit peak force by well under a factor of two.
+template <typename Scalar>
+bool in_stiffness_range(Scalar scale) {
+  return scale >= math::lit<Scalar>(0.5L) && scale <= Scalar(2);
+}
 
 template <typename Scalar>
 bool positive(Scalar value) {
@@ -272,6 +297,10 @@ CalibrationError validate(const Calibration<Scalar>& c) {
   if (!positive(c.nominal_dt)) {
     return CalibrationError::kTimeStep;
   }
+  if (!(c.tyre_nominal_load >= kMinTyreNominalLoad<Scalar>) ||
+      !(c.tyre_nominal_load <= kMaxTyreNominalLoad<Scalar>)) {
+    return CalibrationError::kTyreNominalLoad;
+  }
   return CalibrationError::kNone;
 }
 
@@ -311,6 +340,8 @@ inline const char* to_string(CalibrationError error) {
       return "input limits must be positive and frozen_steps at least 1";
     case CalibrationError::kTimeStep:
       return "nominal time step must be positive";
+    case CalibrationError::kTyreNominalLoad:
+      return "tyre: nominal load within 1 kN to 15 kN, stiffness scales within 0.5 to 2";
   }
   return "unknown calibration error";
 }

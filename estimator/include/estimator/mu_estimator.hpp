@@ -85,7 +85,7 @@ class MuEstimator {
   explicit MuEstimator(const Calibration<Scalar>& calibration)
       : calibration_(calibration),
         roads_(typical_roads(calibration)),
-        tyre_(calibration.tyre),
+        tyre_(calibration),
         guard_(calibration.limits),
         motion_(calibration.vehicle, calibration.motion, rear_axle_cornering_stiffness(calibration, tyre_)),
         kinematics_(calibration.vehicle),

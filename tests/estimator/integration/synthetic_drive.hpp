@@ -28,7 +28,7 @@ struct DriveCommand {
 class SyntheticDrive {
  public:
   SyntheticDrive(const Calibration<double>& calibration, double mu_true, double initial_speed)
-      : calibration_(calibration), tyre_(calibration.tyre), mu_true_(mu_true), vx_(initial_speed) {}
+      : calibration_(calibration), tyre_(calibration), mu_true_(mu_true), vx_(initial_speed) {}
 
   void set_mu(double mu_true) { mu_true_ = mu_true; }
   // Report PT_WheelTorques too: the torque that gives each wheel its force and spin acceleration.
