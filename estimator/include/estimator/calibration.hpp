@@ -217,12 +217,6 @@ template <typename Scalar>
 inline constexpr std::uint8_t kDefaultTypicalRoadsPlusCobblestone = static_cast<std::uint8_t>(
     Calibration<Scalar>::kDefaultTypicalRoads | Calibration<Scalar>::road_bit(RoadId::kDryCobblestone));
 
-// Passenger-car and SUV tyres differ in stiffness per unit peak force by well under a factor of two.
-template <typename Scalar>
-bool in_stiffness_range(Scalar scale) {
-  return scale >= math::lit<Scalar>(0.5L) && scale <= Scalar(2);
-}
-
 template <typename Scalar>
 bool positive(Scalar value) {
   return math::is_finite(value) && value > Scalar(0);
@@ -341,7 +335,7 @@ inline const char* to_string(CalibrationError error) {
     case CalibrationError::kTimeStep:
       return "nominal time step must be positive";
     case CalibrationError::kTyreNominalLoad:
-      return "tyre: nominal load within 1 kN to 15 kN, stiffness scales within 0.5 to 2";
+      return "tyre nominal load must lie within 1 kN to 15 kN (a road vehicle's tyre)";
   }
   return "unknown calibration error";
 }

@@ -13,7 +13,7 @@
 // dv_x/dt = a_x - b + v_y r and corrects toward that reference; it learns the a_x offset b (sensor bias,
 // gentle road grade) while cruising with wheels and estimate in agreement, as fast as the data allow
 // (its gain follows the offset's uncertainty, not a fixed time constant), and it knows how uncertain
-// v_x is (long_velocity_variance). The correction is asymmetric: under a rearward force the filter
+// v_x is. The correction is asymmetric: under a rearward force the filter
 // follows the reference upward but downward only at slip_bridge_rate, and the mirror image under a
 // forward force. During a stop with every wheel slipping, v_x is then carried by a_x alone, and its
 // variance grows by what the offset's uncertainty and the a_x noise integrate to; the friction filter
@@ -118,9 +118,8 @@ enum class VyStatus : std::uint8_t {
 template <typename Scalar>
 struct MotionEstimate {
   Scalar long_velocity = Scalar(0);  // v_x [m/s]
-  // Variance of v_x [m^2/s^2], and how much of it this step added without a wheel correction (slip
-  // bridging, dead reckoning; 0 while the wheels correct v_x).
-  Scalar long_velocity_variance = Scalar(0);
+  // How much the variance of v_x grew this step without a wheel correction [m^2/s^2] (slip bridging,
+  // dead reckoning; 0 while the wheels correct v_x).
   Scalar long_velocity_variance_growth = Scalar(0);
   bool long_velocity_valid = false;
   VxStatus long_velocity_status = VxStatus::kNotInitialised;
@@ -271,7 +270,6 @@ class MotionEstimator {
       fuse(inputs, speeds, dt);
     }
     estimate_.long_velocity = long_velocity_;
-    estimate_.long_velocity_variance = covariance_.vv;
   }
 
   // [v_x, b] start from one reference sample and the offset's prior; an offset already learned is kept
@@ -390,11 +388,9 @@ class MotionEstimator {
       const Scalar gain_b = covariance_.vb / s;
       accel_offset_ = math::clamp(accel_offset_ + gain_b * innovation, -tuning_.accel_offset_limit,
                                   tuning_.accel_offset_limit);
-      covariance_.bb -= gain_b * covariance_.vb;
-      covariance_.vb -= gain_v * covariance_.vb;
-    } else {
-      covariance_.vb -= gain_v * covariance_.vb;
+      covariance_.bb -= gain_b * covariance_.vb;  // before vb is updated: P_bb -= K_b P_vb
     }
+    covariance_.vb -= gain_v * covariance_.vb;
     covariance_.vv -= gain_v * covariance_.vv;
   }
 

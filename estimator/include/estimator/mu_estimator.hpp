@@ -16,7 +16,7 @@
 //              been excited for less than min_informed_time in total, or the recent innovations are
 //              inconsistent with the model (mean NIS per dof above max_mean_nis), or a filter state (a
 //              coefficient or a velocity error) sits on its box, or the estimate has not settled: it
-//              is further than its own standard deviation from its average over nis_window_time (a
+//              lies outside its own 90 % band (1.645 sigma) around its average over nis_window_time (a
 //              filter still converging, or drifting along a direction the data do not fix, moves
 //              faster than its bounds admit).
 //   Valid      otherwise.
