@@ -24,6 +24,8 @@ option(MU_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 if(MU_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Instrumented code runs ~200x slower: long-run tests shorten themselves under this definition.
+  add_compile_definitions(MU_SANITIZED_BUILD)
 endif()
 
 # Eigen: fixed-size types only; the same alignment choice in every translation unit (ecosystem.md 4.4).

@@ -243,8 +243,15 @@ TYPED_TEST(EstimatorTest, StandstillZeroAndNegativeSpeedGiveNoEstimate) {
 }
 
 // One simulated hour of random excitation, with the road changing every few minutes: P stays symmetric,
-// positive definite and inside its bounds, and the state inside its box, at every check.
+// positive definite and inside its bounds, and the state inside its box, at every check. The sanitizer
+// build drives the same six roads in ten minutes (an hour takes it ~25 min; the host build runs the hour).
 TEST(EstimatorLongRun, OneHourOfRandomExcitationKeepsCovarianceHealthy) {
+#ifdef MU_SANITIZED_BUILD
+  constexpr int kSteps = 60000;
+#else
+  constexpr int kSteps = 360000;
+#endif
+  constexpr int kStepsPerRoad = kSteps / 12;
   const Calibration<float> calibration = default_calibration<float>();
   SyntheticDrive drive(default_calibration<double>(), kMuTrue, 25.0);
   MuEstimator<float> estimator(calibration);
@@ -256,10 +263,9 @@ TEST(EstimatorLongRun, OneHourOfRandomExcitationKeepsCovarianceHealthy) {
   double worst_asymmetry = 0.0;
   double smallest_eigenvalue = 1.0;
   double largest_eigenvalue = 0.0;
-  constexpr int kSteps = 360000;
   for (int step = 0; step < kSteps; ++step) {
-    if (step % 30000 == 0) {
-      drive.set_mu(roads[(step / 30000) % 6]);
+    if (step % kStepsPerRoad == 0) {
+      drive.set_mu(roads[(step / kStepsPerRoad) % 6]);
     }
     if (step % 50 == 0) {
       command.kappa = slip(random);
@@ -284,8 +290,8 @@ TEST(EstimatorLongRun, OneHourOfRandomExcitationKeepsCovarianceHealthy) {
       ASSERT_GE(P.diagonal().minCoeff(), calibration.filter.variance_min) << "step " << step;
     }
   }
-  std::printf("1 h: max |P - P^T| = %.2e, eigenvalues in [%.2e, %.2e], filter resets %u\n", worst_asymmetry,
-              smallest_eigenvalue, largest_eigenvalue, estimator.output().filter_resets);
+  std::printf("%d s: max |P - P^T| = %.2e, eigenvalues in [%.2e, %.2e], filter resets %u\n", kSteps / 100,
+              worst_asymmetry, smallest_eigenvalue, largest_eigenvalue, estimator.output().filter_resets);
   EXPECT_EQ(worst_asymmetry, 0.0);
   EXPECT_GT(smallest_eigenvalue, 0.0);
 }
