@@ -290,6 +290,11 @@ std::size_t without_carriage_return(const char* text, std::size_t length) {
   return (length != 0U && text[length - 1U] == '\r') ? length - 1U : length;
 }
 
+// A '\r' with more of the line after it: only the one before '\n' belongs to a line ending (CRLF).
+bool has_carriage_return_inside(const char* text, std::size_t length) {
+  return length > 1U && std::memchr(text, '\r', length - 1U) != nullptr;
+}
+
 std::size_t interface_length(const std::array<char, kMaxInterfaceLength + 1>& name) {
   return static_cast<std::size_t>(std::find(name.begin(), name.end(), '\0') - name.begin());
 }
@@ -394,6 +399,8 @@ const char* to_string(LineError error) {
       return "no error";
     case LineError::kLineTooLong:
       return "line too long";
+    case LineError::kCarriageReturn:
+      return "no line ending (CR-only line endings)";
     case LineError::kMissingTimestamp:
       return "missing timestamp";
     case LineError::kBadTimestamp:
@@ -528,7 +535,7 @@ bool LogReader::next_line(Line& line) {
     const std::size_t piece = (newline != nullptr) ? static_cast<std::size_t>(newline - begin) : available;
     chunk_position_ += (newline != nullptr) ? piece + 1U : piece;
     if (newline != nullptr && line_buffer_length_ == 0U && !line_buffer_overflow_) {
-      line = Line{begin, piece, piece > kMaxLineLength};
+      line = Line{begin, piece, piece > kMaxLineLength, has_carriage_return_inside(begin, piece)};
       return true;
     }
     append_to_line_buffer(begin, piece);
@@ -540,6 +547,7 @@ bool LogReader::next_line(Line& line) {
 }
 
 void LogReader::append_to_line_buffer(const char* text, std::size_t length) {
+  note_carriage_returns(text, length);
   if (line_buffer_overflow_ || length > line_buffer_.size() - line_buffer_length_) {
     line_buffer_overflow_ = true;  // the rest of the line is dropped until its '\n'
     return;
@@ -548,16 +556,33 @@ void LogReader::append_to_line_buffer(const char* text, std::size_t length) {
   line_buffer_length_ += length;
 }
 
+// Kept across pieces and past an overflow: a CR-only log is one line far longer than the buffer.
+void LogReader::note_carriage_returns(const char* text, std::size_t length) {
+  if (length == 0U) {
+    return;
+  }
+  line_buffer_carriage_return_ = line_buffer_carriage_return_ || line_buffer_ends_in_carriage_return_ ||
+                                 has_carriage_return_inside(text, length);
+  line_buffer_ends_in_carriage_return_ = text[length - 1U] == '\r';
+}
+
 // The buffer is reset at once; its bytes stay valid until the next append, i.e. the next next_line().
 LogReader::Line LogReader::take_line_buffer() {
-  const Line line{line_buffer_.data(), line_buffer_length_, line_buffer_overflow_};
+  const Line line{line_buffer_.data(), line_buffer_length_, line_buffer_overflow_,
+                  line_buffer_carriage_return_};
   line_buffer_length_ = 0;
   line_buffer_overflow_ = false;
+  line_buffer_carriage_return_ = false;
+  line_buffer_ends_in_carriage_return_ = false;
   return line;
 }
 
 LogReader::Outcome LogReader::handle_line(const Line& line, LogRecord& out) {
   ++line_number_;
+  // First: the lines that CR-only endings run together are usually too long as well.
+  if (line.carriage_return_inside) {
+    return reject(LineError::kCarriageReturn);
+  }
   if (line.too_long) {
     return reject(LineError::kLineTooLong);
   }

@@ -152,6 +152,28 @@ TEST(canlog, TooLongLastLineWithoutNewlineIsReported) {
   EXPECT_EQ(result.lines, 2U);
 }
 
+// A log saved with CR-only line endings is one line: it is named for its endings, not "line too long",
+// however long it is and however the reads split it; a CRLF log still reads.
+TEST(canlog, CarriageReturnOnlyLineEndingsAreNamed) {
+  for (const int lines : {3, 100}) {
+    std::string text;
+    for (int i = 0; i < lines; ++i) {
+      text += good_line(i) + "\r";
+    }
+    for (std::size_t max_read : {std::size_t{1}, std::size_t{7}, LogReader::kChunkSize}) {
+      const ReadResult result = read_all(text, Strictness::kSkipMalformed, max_read);
+      EXPECT_TRUE(result.records.empty());
+      EXPECT_EQ(result.diagnostics, (std::vector<Diagnostic>{{1, LineError::kCarriageReturn, false}}))
+          << lines << " lines, reads of " << max_read;
+    }
+  }
+  EXPECT_STREQ(mu::canlog::to_string(LineError::kCarriageReturn), "no line ending (CR-only line endings)");
+  const ReadResult crlf =
+      read_all(good_line(1) + "\r\n" + good_line(2) + "\r\n", Strictness::kSkipMalformed, 1);
+  EXPECT_EQ(times_of(crlf), (std::vector<std::int64_t>{1000000, 2000000}));
+  EXPECT_TRUE(crlf.diagnostics.empty());
+}
+
 TEST(canlog, BackwardsTimestampIsReportedAndDelivered) {
   const std::string text = good_line(5) + "\n" + good_line(5) + "\n" + good_line(4) + "\n" + "bad\n" +
                            good_line(6) + "\n" + good_line(1) + "\n";

@@ -37,6 +37,7 @@ inline bool operator!=(const LogRecord& a, const LogRecord& b) { return !(a == b
 enum class LineError : std::uint8_t {
   kNone,
   kLineTooLong,       // longer than kMaxLineLength (reader only)
+  kCarriageReturn,    // a '\r' inside the line: CR-only line endings run lines together (reader only)
   kMissingTimestamp,  // does not start with '('
   kBadTimestamp,      // not "(<digits>.<6 or 9 digits>)" followed by a blank, or out of range
   kMissingInterface,
@@ -116,12 +117,14 @@ class LogReader {
     const char* text;
     std::size_t length;
     bool too_long;
+    bool carriage_return_inside;
   };
   enum class Outcome : std::uint8_t { kRecord, kSkipped, kStop };
 
   bool next_line(Line& line);
   bool refill();
   void append_to_line_buffer(const char* text, std::size_t length);
+  void note_carriage_returns(const char* text, std::size_t length);
   Line take_line_buffer();
   Outcome handle_line(const Line& line, LogRecord& out);
   Outcome reject(LineError error);
@@ -137,6 +140,8 @@ class LogReader {
   std::array<char, kMaxLineLength> line_buffer_{};
   std::size_t line_buffer_length_ = 0;
   bool line_buffer_overflow_ = false;
+  bool line_buffer_carriage_return_ = false;  // a '\r' followed by more of the line
+  bool line_buffer_ends_in_carriage_return_ = false;
   bool source_exhausted_ = false;
   bool stopped_ = false;
   bool has_previous_time_ = false;
