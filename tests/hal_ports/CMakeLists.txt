@@ -59,27 +59,12 @@ if(TARGET mu_ecu)
   set_tests_properties(hal.mu_ecu_trace_vs_truth PROPERTIES FIXTURES_REQUIRED hal_scenario_log TIMEOUT 120
     PASS_REGULAR_EXPRESSION "\n +6\\.[0-9]+ (Valid|Converging|NotExcited) ")
 
-  # hal_mu_ecu_cli(<name> EXIT <n> ARGS <args...> [STDERR <regex>] [REJECT <regex>] [STDOUT <regex>])
+  # hal_mu_ecu_cli(<name> EXIT <n> ARGS <args...> [...]): mu_cli_test of mu_ecu, named hal.mu_ecu_<name>.
   set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
   file(MAKE_DIRECTORY ${out})
   function(hal_mu_ecu_cli name)
-    cmake_parse_arguments(ARG "" "EXIT;STDERR;REJECT;STDOUT" "ARGS" ${ARGN})
-    string(REPLACE ";" "|" joined "${ARG_ARGS}")
-    set(checks -DEXPECT_EXIT=${ARG_EXIT})
-    foreach(check STDERR REJECT STDOUT)
-      if(DEFINED ARG_${check})
-        set(variable EXPECT_${check})
-        if(check STREQUAL "REJECT")
-          set(variable REJECT_STDERR)
-        endif()
-        list(APPEND checks "-D${variable}=${ARG_${check}}")
-      endif()
-    endforeach()
-    add_test(NAME hal.mu_ecu_${name}
-      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:mu_ecu> "-DARGS=${joined}" ${checks}
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.cmake)
-    set_tests_properties(hal.mu_ecu_${name} PROPERTIES TIMEOUT 120)
+    mu_cli_test(hal.mu_ecu_${name} PROGRAM $<TARGET_FILE:mu_ecu> ${ARGN})
   endfunction()
 
   hal_mu_ecu_cli(help EXIT 0 ARGS --help STDOUT "^usage: mu_ecu --can IFACE")
