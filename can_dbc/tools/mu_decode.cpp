@@ -1,10 +1,13 @@
 // mu_decode: decodes a candump -L log against the ECU's CAN matrix (generated codec + E2E Profile 1)
 // and prints one line per frame: time, ID, frame name, E2E verdict and every signal in physical units
 // ("SNA" where the raw value is the signal-not-available code). Malformed log lines are reported on
-// stderr with their line number and skipped; frames of unknown IDs are counted.
+// stderr with their line number and skipped; frames of unknown IDs are counted. A frame with a known ID
+// in another format than the contract's classical data frame (CAN FD, remote) is shown as ignored and
+// not decoded, because the ECU ignores it too.
 //
 // Usage: mu_decode [--strict] [LOG]      (LOG defaults to stdin)
 
+#include <cerrno>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -54,6 +57,13 @@ void print_signal(const typename Signal::raw_type& raw) {
               Signal::template decode<double>(raw), Signal::kUnit[0] != '\0' ? " " : "", Signal::kUnit);
 }
 
+const char* format_of(const mu::hal::CanFrame& frame) {
+  if (frame.is_fd()) {
+    return "CAN FD frame";
+  }
+  return frame.is_rtr() ? "remote frame" : "error frame";
+}
+
 class Decoder {
  public:
   void decode(const mu::canlog::LogRecord& record) {
@@ -74,6 +84,7 @@ class Decoder {
 
   std::size_t unknown_frames() const { return unknown_frames_; }
   std::size_t e2e_errors() const { return e2e_errors_; }
+  std::size_t ignored_frames() const { return ignored_frames_; }
 
  private:
   template <typename Message>
@@ -81,7 +92,12 @@ class Decoder {
     const mu::hal::CanFrame& frame = record.frame;
     std::printf("%10" PRId64 ".%06" PRId64 "  0x%03" PRIX32 "  %-24s", record.time_us / 1000000,
                 record.time_us % 1000000, frame.id, Message::kName);
-    if (frame.len < Message::kLength || frame.is_rtr()) {
+    if (!mu::hal::is_classical_data_frame(frame)) {
+      std::printf("  ignored (%s: the ECU takes classical data frames only)\n", format_of(frame));
+      ++ignored_frames_;
+      return;
+    }
+    if (frame.len < Message::kLength) {
       std::printf("  wrong length %u\n", static_cast<unsigned>(frame.len));
       ++e2e_errors_;
       return;
@@ -101,6 +117,7 @@ class Decoder {
   std::map<std::uint32_t, mu::e2e::P1Receiver> receivers_;
   std::size_t unknown_frames_ = 0;
   std::size_t e2e_errors_ = 0;
+  std::size_t ignored_frames_ = 0;
 };
 
 int usage() {
@@ -141,15 +158,18 @@ int main(int argc, char** argv) {
   while ((status = reader.next(record)) == mu::canlog::LogReader::Status::kRecord) {
     decoder.decode(record);
   }
-  const bool read_failed = input.failed();
+  const bool read_failed = input.error() != 0;
   if (path != nullptr) {
     std::fclose(file);
   }
   std::fflush(stdout);  // the summary belongs after the table when both go to one terminal
-  std::fprintf(stderr, "mu_decode: %zu frames, %zu malformed lines, %zu unknown IDs, %zu E2E errors\n",
-               reader.records(), reader.malformed_lines(), decoder.unknown_frames(), decoder.e2e_errors());
+  std::fprintf(
+      stderr,
+      "mu_decode: %zu frames, %zu malformed lines, %zu unknown IDs, %zu E2E errors, %zu ignored frames\n",
+      reader.records(), reader.malformed_lines(), decoder.unknown_frames(), decoder.e2e_errors(),
+      decoder.ignored_frames());
   if (read_failed) {
-    std::fprintf(stderr, "mu_decode: read error on %s\n", source);
+    std::fprintf(stderr, "mu_decode: cannot read %s: %s\n", source, std::strerror(input.error()));
     return 1;
   }
   return status == mu::canlog::LogReader::Status::kStopped ? 1 : 0;

@@ -11,10 +11,6 @@ RxMonitor monitor_for() {
   return RxMonitor(Message::kE2eDataId, Message::kCycleTimeMs);
 }
 
-bool is_classical_data_frame(const hal::CanFrame& frame) {
-  return !frame.is_extended() && !frame.is_rtr() && !frame.is_fd() && !frame.is_error();
-}
-
 SignalSample gated(const SignalSample& sample, bool has_data) {
   return SignalSample{sample.raw, sample.usable && has_data};
 }
@@ -43,7 +39,7 @@ void RxInputs::receive(const hal::CanFrame& frame, std::int64_t now_us) {
     saturating_increment(error_frames_);
     return;
   }
-  if (!is_classical_data_frame(frame)) {
+  if (!hal::is_classical_data_frame(frame)) {
     saturating_increment(ignored_frames_);
     return;
   }

@@ -45,44 +45,6 @@ class MalformedLineReporter final : public canlog::DiagnosticSink {
   std::size_t reported_ = 0;
 };
 
-// stdio streams that keep the errno of their first failure: the ECU's own work in between (libm) may
-// overwrite errno long before the session reports the failure.
-class RecordingSource final : public hal::ByteSource {
- public:
-  explicit RecordingSource(std::FILE* file) : stdio_(file) {}
-
-  std::size_t read(char* buffer, std::size_t capacity) override {
-    const std::size_t count = stdio_.read(buffer, capacity);
-    if (count == 0U && error_ == 0 && stdio_.failed()) {
-      error_ = errno != 0 ? errno : EIO;
-    }
-    return count;
-  }
-  int error() const { return error_; }
-
- private:
-  hal::StdioByteSource stdio_;
-  int error_ = 0;
-};
-
-class RecordingSink final : public hal::ByteSink {
- public:
-  explicit RecordingSink(std::FILE* file) : stdio_(file) {}
-
-  bool write(const char* data, std::size_t length) override {
-    const bool written = stdio_.write(data, length);
-    if (!written && error_ == 0) {
-      error_ = errno != 0 ? errno : EIO;
-    }
-    return written;
-  }
-  int error() const { return error_; }
-
- private:
-  hal::StdioByteSink stdio_;
-  int error_ = 0;
-};
-
 // Closes on every path out of the session.
 class File {
  public:
@@ -195,8 +157,8 @@ int run_replay_session(const Options& options, const est::Calibration<float>& ca
       trace_ok = trace_ok && trace_writer.write_step(now_us, ecu.estimator());
     };
   }
-  RecordingSource source(input.get());
-  RecordingSink sink(output.get());
+  hal::StdioByteSource source(input.get());
+  hal::StdioByteSink sink(output.get());
   MalformedLineReporter reporter(options.replay_path);
   hal::ReplayOptions replay_options;
   replay_options.tx_interface = options.tx_interface.c_str();

@@ -73,3 +73,20 @@ if(MU_DBC_ARM_GXX)
                    ${CMAKE_CURRENT_SOURCE_DIR}/generated_compile_check.cpp
                    -o ${CMAKE_CURRENT_BINARY_DIR}/generated_compile_check_m4f.o)
 endif()
+
+# mu_decode on inputs the tests write themselves: the reason a log cannot be read, the CAN FD frames that
+# the ECU ignores, and CR-only line endings.
+if(TARGET mu_decode)
+  set(decode_dir ${CMAKE_CURRENT_BINARY_DIR}/mu_decode)
+  file(MAKE_DIRECTORY ${decode_dir})
+  mu_cli_test(dbc.mu_decode.directory PROGRAM $<TARGET_FILE:mu_decode> EXIT 1 ARGS ${decode_dir}
+    STDERR "mu_decode: cannot read [^\n]*/mu_decode: Is a directory\n")
+  mu_cli_test(dbc.mu_decode.fd_frame_ignored PROGRAM $<TARGET_FILE:mu_decode> EXIT 0 ARGS ${decode_dir}/fd.log
+    WRITE_FILES ${decode_dir}/fd.log
+    WRITE_TEXTS "(1.000000) can0 0B0##00011223344556677\\n(1.001000) can0 0B0#0011223344556677\\n"
+    STDOUT "ESC_WheelSpeeds_F +ignored \\(CAN FD frame: the ECU takes classical data frames only\\)\n[^\n]*ESC_WheelSpeeds_F +[A-Z][a-z]"
+    STDERR "2 frames, 0 malformed lines, 0 unknown IDs, [0-9]+ E2E errors, 1 ignored frames\n")
+  mu_cli_test(dbc.mu_decode.cr_only_line_endings PROGRAM $<TARGET_FILE:mu_decode> EXIT 0 ARGS ${decode_dir}/cr.log
+    WRITE_FILES ${decode_dir}/cr.log WRITE_TEXTS "(1.000000) can0 0B0#00\\r(1.001000) can0 0B0#00\\r"
+    STDERR "cr.log:1: error: no line ending \\(CR-only line endings\\) \\(line skipped\\)\n")
+endif()

@@ -82,6 +82,12 @@ constexpr bool is_well_formed(const CanFrame& frame) {
   return has_consistent_flags(frame) && has_valid_identifier(frame) && has_valid_length(frame);
 }
 
+// The frame format of the ECU's inputs (can_matrix.md): the ECU ignores every other frame with their IDs,
+// and mu_decode says so instead of decoding them.
+constexpr bool is_classical_data_frame(const CanFrame& frame) {
+  return !frame.is_extended() && !frame.is_rtr() && !frame.is_fd() && !frame.is_error();
+}
+
 // Equal as bus frames: bytes of data[] beyond the payload are ignored.
 constexpr bool operator==(const CanFrame& a, const CanFrame& b) {
   if (a.id != b.id || a.flags != b.flags || a.len != b.len) {
