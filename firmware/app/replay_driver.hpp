@@ -6,7 +6,7 @@
 //   replay_until_finished(port, [&] { ecu.tick(); });
 //
 // The tick times can be disturbed on purpose (host `mu_ecu --tick-jitter`): each tick then runs on its
-// grid point plus the lateness that `late_us()` returns (0 to one tick less 1 us), as on a loaded
+// grid point plus the lateness that `late_us()` returns (0 to under half a tick), as on a loaded
 // real-time target, so the estimator's sensitivity to the timing of its steps can be measured offline.
 
 #include "app/ecu.hpp"

@@ -6,6 +6,8 @@
 #include <set>
 #include <vector>
 
+#include "app/scheduler.hpp"
+
 namespace mu::host {
 
 const char* const kUsage =
@@ -18,7 +20,7 @@ const char* const kUsage =
     "  --replay IN.log    run offline on a candump log, on the log's time, as fast as the CPU allows\n"
     "  --out OUT.log      replay only: candump log of the ECU's output frames\n"
     "  --tx-interface N   replay only: interface name written on the output lines (default can0)\n"
-    "  --tick-jitter US   replay only: run each 1 ms tick up to US microseconds (0..999) late, at random, "
+    "  --tick-jitter US   replay only: run each 1 ms tick up to US microseconds (0..499) late, at random, "
     "as\n"
     "                     a loaded real-time target does; --seed N (default 1) picks the sequence\n"
     "  --trace TRACE.csv  replay only: one CSV row per estimator step with its internal signals (v_x, v_y,\n"
@@ -32,8 +34,10 @@ namespace {
 constexpr std::size_t kMaxLinuxInterfaceName = 15;  // IFNAMSIZ - 1
 constexpr std::size_t kMaxLogInterfaceName = 16;    // canlog::kMaxInterfaceLength
 constexpr double kMaxDurationSeconds = 1.0e6;
-constexpr int kMaxRtPriority = 99;              // sched_get_priority_max(SCHED_FIFO) on Linux
-constexpr std::int64_t kMaxTickJitterUs = 999;  // below one tick: a tick is late, never skipped
+constexpr int kMaxRtPriority = 99;  // sched_get_priority_max(SCHED_FIFO) on Linux
+// The scheduler numbers a tick by its nearest grid point from the first tick (Scheduler::tick), so two
+// ticks' lateness may differ by less than half a tick; more would run some ticks twice and skip others.
+constexpr std::int64_t kMaxTickJitterUs = fw::Scheduler::kTickUs / 2 - 1;
 
 // A whitespace-delimited token of printable ASCII, as candump writes interface names.
 bool is_token(const std::string& text, std::size_t max_length) {
@@ -174,7 +178,10 @@ class Parser {
     std::uint64_t number = 0;
     if (word == "--tick-jitter") {
       if (!parse_bounded(text, kMaxTickJitterUs, number)) {
-        return fail("--tick-jitter: \"" + text + "\" is not a number of microseconds from 0 to 999");
+        return fail("--tick-jitter: \"" + text + "\" is not a number of microseconds from 0 to " +
+                    std::to_string(kMaxTickJitterUs) +
+                    " (under half a tick: the scheduler takes each tick to its " +
+                    "nearest 1 ms grid point)");
       }
       out.tick_jitter_us = static_cast<std::int64_t>(number);
       return true;

@@ -80,6 +80,7 @@ TEST(hal, CommandLineRefusals) {
       {{"vcan0"}, "unexpected argument \"vcan0\""},
       {{"--replay", "x", "--out", "y", "--tx-interface", "a b"},
        "--tx-interface: \"a b\" is not an interface name"},
+      {{"--replay", "x", "--out", "y", "--tick-jitter", "500"}, "--tick-jitter: \"500\" is not a number"},
   };
   for (const auto& [words, message] : cases) {
     const Parsed p = parse(words);

@@ -141,6 +141,19 @@ TEST_F(ReplayPipeline, StatusIsReportedOncePerSecondOfLogTime) {
   }
 }
 
+// The largest lateness mu_ecu --tick-jitter accepts: every tick still lands on its own grid point, so
+// none is run twice or skipped and the ECU loses no output frame (at 900 us it lost some); a late last
+// tick may add one at the end.
+TEST_F(ReplayPipeline, TickJitterUpToTheLimitLosesNoOutputFrame) {
+  hal::MemoryByteSource source(log_->data(), log_->size());
+  hal::test::StringSink sink;
+  const ReplaySummary jittered = replay_log(source, sink, nullptr, est::Calibration<float>{},
+                                            hal::ReplayOptions{}, {}, TickJitter{499, 7});
+  EXPECT_GE(jittered.port.frames_transmitted, summary_.port.frames_transmitted);
+  EXPECT_EQ(jittered.diagnostics.scheduler.repeated_calls, 0U);
+  EXPECT_EQ(jittered.diagnostics.scheduler.skipped_ticks, 0U);
+}
+
 // mu_ecu --trace: one row per estimator step, at the estimator's 10 ms cycle, every row as wide as the
 // header, and the pre-estimated speed of a car driving forward in it.
 TEST_F(ReplayPipeline, TraceHasOneRowPerEstimatorStepOnItsCycle) {
