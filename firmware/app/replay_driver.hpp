@@ -21,14 +21,18 @@ void replay_until_finished(hal::ReplayPort& port, TickFunction&& tick) {
   }
 }
 
+// Steps from one tick's lateness to the next one's, not to absolute grid points: the port may jump its
+// clock over a discontinuity in the log (by whole ticks), and the grid moves with it.
 template <typename TickFunction, typename LatenessFunction>
 void replay_until_finished(hal::ReplayPort& port, TickFunction&& tick, LatenessFunction&& late_us) {
-  std::int64_t grid_us = port.clock().now_us();
+  std::int64_t period_us = 0;  // none before the first tick
+  std::int64_t previous_lateness_us = 0;
   while (port.has_records() && !port.finished() && !port.output_failed()) {
     const std::int64_t lateness_us = late_us();
-    port.advance(grid_us + lateness_us - port.clock().now_us());
+    port.advance(period_us + lateness_us - previous_lateness_us);
+    previous_lateness_us = lateness_us;
+    period_us = Ecu::kTickPeriodUs;
     tick();
-    grid_us += Ecu::kTickPeriodUs;
   }
 }
 

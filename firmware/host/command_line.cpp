@@ -13,7 +13,7 @@ namespace mu::host {
 const char* const kUsage =
     "usage: mu_ecu --can IFACE [--duration SECONDS] [--rt-priority N] [--calib FILE] [--quiet]\n"
     "       mu_ecu --replay IN.log --out OUT.log [--tx-interface NAME] [--tick-jitter US [--seed N]]\n"
-    "              [--trace TRACE.csv] [--calib FILE] [--quiet]\n"
+    "              [--trace TRACE.csv] [--max-gap SECONDS] [--strict] [--calib FILE] [--quiet]\n"
     "  --can IFACE        run live on a SocketCAN interface (e.g. vcan0, can0), 1 ms tick\n"
     "  --duration SECONDS live only: stop after this long (default: run until SIGINT/SIGTERM)\n"
     "  --rt-priority N    live only: run under SCHED_FIFO priority N (1..99) with memory locked\n"
@@ -25,9 +25,14 @@ const char* const kUsage =
     "                     a loaded real-time target does; --seed N (default 1) picks the sequence\n"
     "  --trace TRACE.csv  replay only: one CSV row per estimator step with its internal signals (v_x, v_y,\n"
     "                     slips, loads, filter states and standard deviations) for diagnosis\n"
+    "  --max-gap SECONDS  replay only: a step between consecutive log timestamps longer than this, either\n"
+    "                     way, is a discontinuity (default 5): the replay jumps it, the ECU's timing\n"
+    "                     restarts after it (backwards: the rest of the log goes on from the latest time)\n"
+    "  --strict           replay only: stop with an error at the first malformed line or discontinuity\n"
     "  --calib FILE       calibration file (format mu_ecu-calibration-1); default: compiled-in\n"
     "  --quiet            no status line per second on stderr\n"
-    "exit status: 0 done, 1 a file, interface or calibration could not be used, 2 bad command line\n";
+    "exit status: 0 done, 1 a file, interface or calibration could not be used or --strict stopped the\n"
+    "             replay, 2 bad command line\n";
 
 namespace {
 
@@ -115,6 +120,12 @@ class Parser {
     return true;
   }
 
+  bool seconds_value(const std::string& option, std::int64_t& out_us) {
+    std::string text;
+    return value(option, text) && (parse_seconds(text, out_us) ||
+                                   fail(option + ": \"" + text + "\" is not a positive number of seconds"));
+  }
+
   bool take(const std::string& word, Options& out) {
     if (word == "--help" || word == "-h") {
       help_ = true;
@@ -128,6 +139,10 @@ class Parser {
     }
     if (word == "--quiet") {
       out.quiet = true;
+      return true;
+    }
+    if (word == "--strict") {
+      out.strict = true;
       return true;
     }
     if (word == "--can") {
@@ -149,12 +164,10 @@ class Parser {
       return value(word, out.tx_interface);
     }
     if (word == "--duration") {
-      std::string text;
-      if (!value(word, text)) {
-        return false;
-      }
-      return parse_seconds(text, out.duration_us) ||
-             fail("--duration: \"" + text + "\" is not a positive number of seconds");
+      return seconds_value(word, out.duration_us);
+    }
+    if (word == "--max-gap") {
+      return seconds_value(word, out.max_gap_us);
     }
     if (word == "--rt-priority") {
       std::string text;
@@ -208,7 +221,8 @@ class Parser {
     }
     if (live) {
       out.mode = Mode::kLive;
-      for (const char* option : {"--out", "--tx-interface", "--tick-jitter", "--seed", "--trace"}) {
+      for (const char* option :
+           {"--out", "--tx-interface", "--tick-jitter", "--seed", "--trace", "--max-gap", "--strict"}) {
         if (given(option)) {
           return fail(std::string(option) + " is for --replay only");
         }

@@ -21,6 +21,8 @@ struct Options {
   int rt_priority = 0;              // --rt-priority (live): SCHED_FIFO priority 1..99; 0 = normal scheduling
   std::int64_t tick_jitter_us = 0;  // --tick-jitter (replay): each tick up to this late; 0 = on the grid
   std::uint32_t seed = 1;           // --seed (replay, with --tick-jitter): the lateness sequence
+  std::int64_t max_gap_us = 5000000;  // --max-gap (replay): longer log-time steps are discontinuities
+  bool strict = false;                // --strict (replay): stop at a malformed line or a discontinuity
 };
 
 extern const char* const kUsage;

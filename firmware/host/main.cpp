@@ -1,7 +1,8 @@
 // mu_ecu: the ECU application on a Linux host.
 //   mu_ecu --can vcan0                           live on SocketCAN, 1 ms tick on CLOCK_MONOTONIC
 //   mu_ecu --replay in.log --out out.log         offline on a candump log, on the log's time
-// Exit status: 0 done, 1 a file, interface or calibration could not be used, 2 bad command line.
+// Exit status: 0 done, 1 a file, interface or calibration could not be used (or --strict stopped the
+// replay), 2 bad command line.
 
 #include <cstdio>
 #include <exception>

@@ -16,32 +16,78 @@
 namespace mu::host {
 namespace {
 
-// Malformed lines on stderr with their line numbers; after kMaxShown only the count goes on, so a log of
-// garbage cannot bury the summary.
-class MalformedLineReporter final : public canlog::DiagnosticSink {
+std::string log_seconds(std::int64_t time_us) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%lld.%06lld", static_cast<long long>(time_us / 1000000),
+                static_cast<long long>(time_us % 1000000));
+  return text;
+}
+
+// Malformed lines and time discontinuities on stderr with their line numbers; after kMaxShown only the
+// counts go on, so a log of garbage cannot bury the summary.
+class LogProblemReporter final : public canlog::DiagnosticSink, public hal::DiscontinuitySink {
  public:
   static constexpr std::size_t kMaxShown = 20;
 
-  explicit MalformedLineReporter(const std::string& path) : path_(path) {}
+  explicit LogProblemReporter(const Options& options)
+      : name_(options.replay_path), max_gap_us_(options.max_gap_us), strict_(options.strict) {}
 
   void report(const canlog::Diagnostic& diagnostic) override {
-    if (++reported_ > kMaxShown) {
+    if (!showing()) {
       return;
     }
     if (diagnostic.timestamp_backwards) {
       std::fprintf(stderr, "mu_ecu: %s:%zu: timestamp goes backwards; frame used at the previous time\n",
-                   path_.c_str(), diagnostic.line);
+                   name_.c_str(), diagnostic.line);
     } else {
-      std::fprintf(stderr, "mu_ecu: %s:%zu: malformed line skipped (%s)\n", path_.c_str(), diagnostic.line,
-                   canlog::to_string(diagnostic.error));
+      std::fprintf(stderr, "mu_ecu: %s:%zu: malformed line %s (%s)\n", name_.c_str(), diagnostic.line,
+                   strict_ ? "stops the replay (--strict)" : "skipped", canlog::to_string(diagnostic.error));
     }
-    if (reported_ == kMaxShown) {
-      std::fprintf(stderr, "mu_ecu: %s: further line diagnostics not shown\n", path_.c_str());
+    shown_one();
+  }
+
+  void report(const hal::Discontinuity& discontinuity) override {
+    if (!showing()) {
+      return;
     }
+    if (discontinuity.beyond_clock) {
+      std::fprintf(stderr,
+                   "mu_ecu: %s:%zu: timestamp %s s is beyond the replay clock's range (up to %s s): %s\n",
+                   name_.c_str(), discontinuity.line, log_seconds(discontinuity.to_us).c_str(),
+                   log_seconds(hal::ReplayPort::kMaxTimeUs).c_str(),
+                   strict_ ? "replay stopped (--strict)" : "frame skipped");
+    } else {
+      const bool ahead = discontinuity.to_us > discontinuity.from_us;
+      std::fprintf(stderr,
+                   "mu_ecu: %s:%zu: timestamp jumps %s from %s s to %s s, more than --max-gap %s s: a "
+                   "discontinuity; %s\n",
+                   name_.c_str(), discontinuity.line, ahead ? "ahead" : "back",
+                   log_seconds(discontinuity.from_us).c_str(), log_seconds(discontinuity.to_us).c_str(),
+                   log_seconds(max_gap_us_).c_str(), consequence(ahead));
+    }
+    shown_one();
   }
 
  private:
-  const std::string& path_;
+  const char* consequence(bool ahead) const {
+    if (strict_) {
+      return "replay stopped (--strict)";
+    }
+    return ahead ? "the clock jumps to it and the ECU's timing restarts there"
+                 : "the rest of the log goes on from the latest time";
+  }
+
+  bool showing() { return ++reported_ <= kMaxShown; }
+
+  void shown_one() const {
+    if (reported_ == kMaxShown) {
+      std::fprintf(stderr, "mu_ecu: %s: further line diagnostics not shown\n", name_.c_str());
+    }
+  }
+
+  std::string name_;
+  std::int64_t max_gap_us_;
+  bool strict_;
   std::size_t reported_ = 0;
 };
 
@@ -71,9 +117,23 @@ class File {
   std::FILE* file_;
 };
 
-int fail(const char* what, const std::string& path, int error_number) {
-  std::fprintf(stderr, "mu_ecu: %s '%s': %s\n", what, path.c_str(), std::strerror(error_number));
+int fail(const char* what, const std::string& name, int error_number) {
+  std::fprintf(stderr, "mu_ecu: %s '%s': %s\n", what, name.c_str(), std::strerror(error_number));
   return 1;
+}
+
+const char* stop_reason(hal::ReplayPort::Stop stop) {
+  switch (stop) {
+    case hal::ReplayPort::Stop::kMalformedLine:
+      return "a malformed line";
+    case hal::ReplayPort::Stop::kDiscontinuity:
+      return "a timestamp discontinuity";
+    case hal::ReplayPort::Stop::kBeyondClock:
+      return "a timestamp beyond the replay clock's range";
+    case hal::ReplayPort::Stop::kNone:
+      break;
+  }
+  return "the end of the log";
 }
 
 void print_status(std::int64_t elapsed_us, const fw::EcuDiagnostics& diagnostics,
@@ -84,14 +144,15 @@ void print_status(std::int64_t elapsed_us, const fw::EcuDiagnostics& diagnostics
 }
 
 void print_summary(const ReplaySummary& summary, double wall_seconds) {
-  const double log_seconds = static_cast<double>(summary.end_us - summary.start_us) / 1.0e6;
+  const double seconds = static_cast<double>(summary.end_us - summary.start_us) / 1.0e6;
   std::fprintf(stderr,
                "mu_ecu: replay done: %.3f s of log in %.3f s (%.0fx real time), %zu frames in, %zu out, "
-               "%zu malformed lines skipped, %zu backwards timestamps, %zu error frames, final status %s\n",
-               log_seconds, wall_seconds, wall_seconds > 0.0 ? log_seconds / wall_seconds : 0.0,
+               "%zu malformed lines skipped, %zu backwards timestamps, %zu timestamp discontinuities, %zu "
+               "timestamps beyond the clock, %zu error frames, final status %s\n",
+               seconds, wall_seconds, wall_seconds > 0.0 ? seconds / wall_seconds : 0.0,
                summary.port.frames_delivered, summary.port.frames_transmitted, summary.malformed_lines,
-               summary.backwards_timestamps, summary.port.error_frames,
-               est::to_string(summary.diagnostics.status));
+               summary.backwards_timestamps, summary.port.discontinuities, summary.port.beyond_clock,
+               summary.port.error_frames, est::to_string(summary.diagnostics.status));
 }
 
 }  // namespace
@@ -116,7 +177,9 @@ ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::
     }
     if (status && port.clock().now_us() >= next_status_us) {
       status(port.clock().now_us() - port.start_us(), ecu.diagnostics(), port);
-      next_status_us += fw::kStatusPeriodUs;
+      // Past a discontinuity the clock may have jumped many periods: the next status is one period on.
+      next_status_us +=
+          ((port.clock().now_us() - next_status_us) / fw::kStatusPeriodUs + 1) * fw::kStatusPeriodUs;
     }
   };
   if (jitter.max_us > 0) {
@@ -127,6 +190,7 @@ ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::
     fw::replay_until_finished(port, tick);
   }
   summary.output_failed = port.output_failed();
+  summary.stop = port.stop();
   summary.end_us = port.clock().now_us();
   summary.port = port.counters();
   summary.malformed_lines = port.reader().malformed_lines();
@@ -159,9 +223,12 @@ int run_replay_session(const Options& options, const est::Calibration<float>& ca
   }
   hal::StdioByteSource source(input.get());
   hal::StdioByteSink sink(output.get());
-  MalformedLineReporter reporter(options.replay_path);
+  LogProblemReporter reporter(options);
   hal::ReplayOptions replay_options;
   replay_options.tx_interface = options.tx_interface.c_str();
+  replay_options.max_gap_us = options.max_gap_us;
+  replay_options.strict = options.strict;
+  replay_options.discontinuities = &reporter;
   const ReplayStatus status = options.quiet ? ReplayStatus{} : ReplayStatus{print_status};
 
   const auto wall_start = std::chrono::steady_clock::now();
@@ -172,6 +239,11 @@ int run_replay_session(const Options& options, const est::Calibration<float>& ca
 
   if (source.error() != 0) {
     return fail("error reading replay log", options.replay_path, source.error());
+  }
+  if (summary.stop != hal::ReplayPort::Stop::kNone) {
+    std::fprintf(stderr, "mu_ecu: --strict: replay of '%s' stopped at %s\n", options.replay_path.c_str(),
+                 stop_reason(summary.stop));
+    return 1;
   }
   if (!summary.has_records) {
     std::fprintf(stderr, "mu_ecu: replay log '%s' holds no CAN frames (%zu malformed lines)\n",

@@ -18,6 +18,7 @@ namespace mu::host {
 struct ReplaySummary {
   bool has_records = false;
   bool output_failed = false;
+  hal::ReplayPort::Stop stop = hal::ReplayPort::Stop::kNone;  // --strict ended the replay early
   std::uint64_t ticks = 0;
   std::int64_t start_us = 0;
   std::int64_t end_us = 0;  // virtual time after the last tick

@@ -114,6 +114,36 @@ if(TARGET mu_ecu)
     --tick-jitter 400 --seed 7 STDERR "replay done")
   hal_mu_ecu_cli(quiet EXIT 0 ARGS --quiet --replay ${data}/malformed.log --out ${out}/quiet.log
     STDERR "replay done" REJECT "mu_ecu t ")
+  # Logs the tests write themselves (run_and_check.cmake), each test its own files as ctest runs them in
+  # parallel: a frame line at 0 s, and one at 1.7e9 s.
+  set(line0 "(0.000000) can0 0B0#0011223344556677\\n")
+  set(epoch_line "(1700000000.000000) can0 0B0#0011223344556677\\n")
+  # Ticking through the 1.7e9 s gap would take hours and write gigabytes: the clock jumps it instead.
+  hal_mu_ecu_cli(epoch_gap_is_a_discontinuity EXIT 0 TIMEOUT 30
+    WRITE_FILES ${out}/epoch_gap.log WRITE_TEXTS "${line0}${epoch_line}"
+    ARGS --quiet --replay ${out}/epoch_gap.log --out ${out}/epoch_gap_out.log
+    STDERR "epoch_gap.log:2: timestamp jumps ahead from 0.000000 s to 1700000000.000000 s, more than --max-gap 5.000000 s: a discontinuity. the clock jumps to it and the ECU's timing restarts there\n.* 1 timestamp discontinuities")
+  hal_mu_ecu_cli(strict_stops_at_a_discontinuity EXIT 1 TIMEOUT 30
+    WRITE_FILES ${out}/strict_gap.log WRITE_TEXTS "${line0}${epoch_line}"
+    ARGS --quiet --strict --replay ${out}/strict_gap.log --out ${out}/strict_gap_out.log
+    STDERR "discontinuity. replay stopped \\(--strict\\)\nmu_ecu: --strict: replay of '[^']*strict_gap.log' stopped at a timestamp discontinuity\n$")
+  hal_mu_ecu_cli(max_gap_is_configurable EXIT 0 TIMEOUT 30
+    WRITE_FILES ${out}/short_gap.log WRITE_TEXTS "${line0}(3.000000) can0 0B0#0011223344556677\\n"
+    ARGS --quiet --max-gap 2.5 --replay ${out}/short_gap.log --out ${out}/short_gap_out.log
+    STDERR "short_gap.log:2: timestamp jumps ahead [^\n]*, more than --max-gap 2.500000 s")
+  hal_mu_ecu_cli(backwards_discontinuity EXIT 0 TIMEOUT 30
+    WRITE_FILES ${out}/back_gap.log WRITE_TEXTS "${epoch_line}${line0}"
+    ARGS --quiet --replay ${out}/back_gap.log --out ${out}/back_gap_out.log
+    STDERR "back_gap.log:2: timestamp jumps back from 1700000000.000000 s to 0.000000 s, [^\n]*the rest of the log goes on from the latest time\n")
+  # A timestamp near INT64_MAX used to overflow the virtual clock: the frame is skipped with the reason.
+  hal_mu_ecu_cli(timestamp_beyond_the_clock EXIT 0 TIMEOUT 30
+    WRITE_FILES ${out}/huge_time.log WRITE_TEXTS "${line0}(9223372036854.775807) can0 0B0#0011223344556677\\n"
+    ARGS --quiet --replay ${out}/huge_time.log --out ${out}/huge_time_out.log
+    STDERR "huge_time.log:2: timestamp 9223372036854.775807 s is beyond the replay clock's range \\(up to [0-9.]+ s\\): frame skipped\n")
+  hal_mu_ecu_cli(bad_max_gap EXIT 2 ARGS --replay ${data}/malformed.log --out ${out}/x.log --max-gap 0
+    STDERR "--max-gap: \"0\" is not a positive number of seconds")
+  hal_mu_ecu_cli(strict_is_for_replay EXIT 2 ARGS --can vcan0 --strict STDERR "--strict is for --replay only")
+
   # No AF_CAN in this kernel, or no such interface in one that has it: both refuse with the reason.
   hal_mu_ecu_cli(missing_interface EXIT 1 ARGS --can mu_nosuch0 --duration 1
     STDERR "mu_ecu: cannot open CAN interface 'mu_nosuch0': (this kernel has no SocketCAN support|no such network interface)")

@@ -12,6 +12,7 @@
 #include "hal/byte_stream.hpp"
 #include "hal/can_frame.hpp"
 #include "hal/candump_log.hpp"
+#include "hal/replay_port.hpp"
 
 namespace mu::hal::test {
 
@@ -69,6 +70,12 @@ class RecordingDiagnostics final : public canlog::DiagnosticSink {
  public:
   void report(const canlog::Diagnostic& diagnostic) override { diagnostics.push_back(diagnostic); }
   std::vector<canlog::Diagnostic> diagnostics;
+};
+
+class RecordingDiscontinuities final : public DiscontinuitySink {
+ public:
+  void report(const Discontinuity& discontinuity) override { discontinuities.push_back(discontinuity); }
+  std::vector<Discontinuity> discontinuities;
 };
 
 inline CanFrame make_frame(std::uint32_t id, std::initializer_list<std::uint8_t> payload,

@@ -52,6 +52,19 @@ TEST(hal, CommandLineReplayMode) {
   EXPECT_EQ(parse({"--replay", "a", "--out", "b", "--trace", "t.csv"}).options.trace_path, "t.csv");
 }
 
+TEST(hal, CommandLineReplayDiscontinuityOptions) {
+  const Parsed defaults = parse({"--replay", "-", "--out", "-"});
+  ASSERT_TRUE(defaults.ok) << defaults.error;
+  EXPECT_EQ(defaults.options.replay_path, "-");
+  EXPECT_EQ(defaults.options.out_path, "-");
+  EXPECT_EQ(defaults.options.max_gap_us, 5000000);
+  EXPECT_FALSE(defaults.options.strict);
+  const Parsed p = parse({"--replay", "a", "--out", "b", "--max-gap", "0.25", "--strict"});
+  ASSERT_TRUE(p.ok) << p.error;
+  EXPECT_EQ(p.options.max_gap_us, 250000);
+  EXPECT_TRUE(p.options.strict);
+}
+
 TEST(hal, CommandLineHelp) {
   EXPECT_EQ(parse({"--help"}).options.mode, Mode::kHelp);
   EXPECT_EQ(parse({"-h"}).options.mode, Mode::kHelp);
@@ -80,6 +93,10 @@ TEST(hal, CommandLineRefusals) {
       {{"vcan0"}, "unexpected argument \"vcan0\""},
       {{"--replay", "x", "--out", "y", "--tx-interface", "a b"},
        "--tx-interface: \"a b\" is not an interface name"},
+      {{"--replay", "x", "--out", "y", "--max-gap", "0"},
+       "--max-gap: \"0\" is not a positive number of seconds"},
+      {{"--can", "vcan0", "--max-gap", "3"}, "--max-gap is for --replay only"},
+      {{"--can", "vcan0", "--strict"}, "--strict is for --replay only"},
       {{"--replay", "x", "--out", "y", "--tick-jitter", "500"}, "--tick-jitter: \"500\" is not a number"},
   };
   for (const auto& [words, message] : cases) {

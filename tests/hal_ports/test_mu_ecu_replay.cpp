@@ -154,6 +154,34 @@ TEST_F(ReplayPipeline, TickJitterUpToTheLimitLosesNoOutputFrame) {
   EXPECT_EQ(jittered.diagnostics.scheduler.skipped_ticks, 0U);
 }
 
+// The scenario twice in one file, the second copy 1.7e9 s later (a logger that set its clock between two
+// recordings): one discontinuity, which the clock jumps, plain or with jittered ticks, so the run takes
+// about twice the scenario's ticks (ticking through the gap would take 1.7e12), and the status goes on
+// once per second of log time on either side of it instead of once per tick after it.
+TEST_F(ReplayPipeline, ALogWithAnEpochSizedGapIsReplayedInBoundedTime) {
+  constexpr std::int64_t kShiftUs = 1700000000000000;
+  std::string log = *log_;
+  for (canlog::LogRecord record : read_records(*log_)) {
+    record.time_us += kShiftUs;
+    char line[canlog::kMaxFormattedLength];
+    log.append(line, canlog::format_line(record, line, sizeof line));
+  }
+  for (const std::int64_t jitter_us : {0, 400}) {
+    hal::MemoryByteSource source(log.data(), log.size());
+    hal::test::StringSink sink;
+    std::size_t statuses = 0;
+    const ReplaySummary summary = replay_log(
+        source, sink, nullptr, est::Calibration<float>{}, hal::ReplayOptions{},
+        [&](std::int64_t, const fw::EcuDiagnostics&, const hal::ReplayPort&) { ++statuses; },
+        TickJitter{jitter_us, 3});
+    EXPECT_EQ(summary.port.discontinuities, 1U) << jitter_us;
+    EXPECT_EQ(summary.port.frames_delivered, 2U * summary_.port.frames_delivered) << jitter_us;
+    EXPECT_LE(summary.ticks, 2U * summary_.ticks + 2U) << jitter_us;
+    EXPECT_LE(statuses, 2U * status_times_->size() + 2U) << jitter_us;
+    EXPECT_GT(summary.end_us, summary_.end_us + kShiftUs - 1000) << jitter_us;
+  }
+}
+
 // mu_ecu --trace: one row per estimator step, at the estimator's 10 ms cycle, every row as wide as the
 // header, and the pre-estimated speed of a car driving forward in it.
 TEST_F(ReplayPipeline, TraceHasOneRowPerEstimatorStepOnItsCycle) {

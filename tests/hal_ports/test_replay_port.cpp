@@ -18,6 +18,7 @@ namespace {
 using test::make_frame;
 using test::PatternedSource;
 using test::RecordingDiagnostics;
+using test::RecordingDiscontinuities;
 using test::StringSink;
 
 constexpr std::int64_t kTickUs = 1000;
@@ -34,11 +35,12 @@ struct ReplayRun {
 };
 
 // A stand-in for the ECU: each tick it drains the port, answers every frame with id + 0x200 and the same
-// data, and sends a heartbeat 0x310 with a tick counter every 10 ticks.
-ReplayRun drive(ReplayPort& port) {
+// data, and sends a heartbeat 0x310 with a tick counter every 10 ticks. At most `max_ticks`, so that a
+// replay that would not end fails its test instead of hanging it.
+ReplayRun drive(ReplayPort& port, std::size_t max_ticks = 100000) {
   ReplayRun run;
   std::uint8_t heartbeat = 0;
-  for (; !port.finished(); port.advance(kTickUs)) {
+  for (; !port.finished() && run.ticks < max_ticks; port.advance(kTickUs)) {
     RxFrame received{};
     while (port.receive(received)) {
       run.deliveries.push_back({port.clock().now_us(), received});
@@ -239,6 +241,114 @@ TEST(hal, ReplayHoldsBackwardsTimestampsAtThePreviousOneAndKeepsLogOrder) {
   EXPECT_EQ(run.deliveries[1].frame.timestamp_us, kT0 + 5000);
   EXPECT_EQ(run.deliveries[2].frame.timestamp_us, kT0 + 6000);
   EXPECT_EQ(port.counters().timestamps_clamped, 1U);
+}
+
+// Runs the log on a port whose discontinuities go to `recorded`.
+ReplayRun drive_log(const std::string& log, ReplayOptions options, RecordingDiscontinuities& recorded,
+                    ReplayPort::Stop& stop) {
+  PatternedSource source(log, {4096});
+  StringSink sink;
+  options.discontinuities = &recorded;
+  ReplayPort port(source, sink, nullptr, options);
+  const ReplayRun run = drive(port);
+  EXPECT_TRUE(port.finished()) << "the replay did not end within " << run.ticks << " ticks";
+  stop = port.stop();
+  return run;
+}
+
+// An epoch-sized jump (a logger that started on 0 and then set its clock) used to be ticked through, 1.7e12
+// ticks: the clock jumps to the frame after it on the tick grid, and the tail ends the run as usual.
+TEST(hal, ReplayJumpsAForwardDiscontinuity) {
+  const std::string log =
+      "(0.000100) can0 0B0#01\n"
+      "(1700000000.000500) can0 0B1#02\n"
+      "(1700000000.002000) can0 0C0#03\n";
+  RecordingDiscontinuities recorded;
+  ReplayPort::Stop stop{};
+  const ReplayRun run = drive_log(log, ReplayOptions{}, recorded, stop);
+  ASSERT_EQ(run.deliveries.size(), 3U);
+  EXPECT_EQ(run.deliveries[1].tick_time_us, kT0 + 1000);  // the first tick at or after its log time
+  EXPECT_EQ(run.deliveries[1].frame.timestamp_us, kT0 + 500);
+  EXPECT_EQ(run.deliveries[2].tick_time_us, kT0 + 2000);
+  EXPECT_LT(run.ticks, 1010U);  // the frames, then the one-second tail
+  EXPECT_EQ(stop, ReplayPort::Stop::kNone);
+  ASSERT_EQ(recorded.discontinuities.size(), 1U);
+  EXPECT_EQ(recorded.discontinuities[0].line, 2U);
+  EXPECT_EQ(recorded.discontinuities[0].from_us, 100);
+  EXPECT_EQ(recorded.discontinuities[0].to_us, kT0 + 500);
+  EXPECT_FALSE(recorded.discontinuities[0].beyond_clock);
+}
+
+// Backwards beyond the limit (two recordings in one file): the clock cannot go back, so the rest of the
+// log goes on from the latest time with its own spacing, instead of arriving all at once.
+TEST(hal, ReplayShiftsTheLogAfterABackwardDiscontinuity) {
+  const std::string log =
+      "(1700000000.000000) can0 0B0#01\n"
+      "(1700000000.010000) can0 0B1#02\n"
+      "(1699999000.000000) can0 0C0#03\n"  // 1000 s back
+      "(1699999000.005000) can0 0D0#04\n";
+  RecordingDiscontinuities recorded;
+  ReplayPort::Stop stop{};
+  const ReplayRun run = drive_log(log, ReplayOptions{}, recorded, stop);
+  ASSERT_EQ(run.deliveries.size(), 4U);
+  EXPECT_EQ(run.deliveries[2].frame.timestamp_us, kT0 + 10000);
+  EXPECT_EQ(run.deliveries[3].frame.timestamp_us, kT0 + 15000);
+  EXPECT_EQ(run.deliveries[3].tick_time_us, kT0 + 15000);
+  ASSERT_EQ(recorded.discontinuities.size(), 1U);
+  EXPECT_EQ(recorded.discontinuities[0].line, 3U);
+}
+
+// A step up to the limit is ticked through as before; the limit is the caller's.
+TEST(hal, ReplayGapLimitIsConfigurable) {
+  const std::string log =
+      "(1700000000.000000) can0 0B0#01\n"
+      "(1700000004.000000) can0 0B1#02\n";
+  RecordingDiscontinuities recorded;
+  ReplayPort::Stop stop{};
+  EXPECT_EQ(drive_log(log, ReplayOptions{}, recorded, stop).ticks, 5001U);
+  EXPECT_TRUE(recorded.discontinuities.empty());
+  ReplayOptions short_limit;
+  short_limit.max_gap_us = 3000000;
+  EXPECT_EQ(drive_log(log, short_limit, recorded, stop).ticks, 1002U);  // one tick before the gap
+  EXPECT_EQ(recorded.discontinuities.size(), 1U);
+}
+
+// Strict mode ends the replay at the discontinuity, in bounded time, and says why.
+TEST(hal, StrictReplayStopsAtADiscontinuity) {
+  const std::string log =
+      "(1700000000.000000) can0 0B0#01\n"
+      "(1700001000.000000) can0 0B1#02\n";
+  ReplayOptions strict;
+  strict.strict = true;
+  RecordingDiscontinuities recorded;
+  ReplayPort::Stop stop{};
+  const ReplayRun run = drive_log(log, strict, recorded, stop);
+  EXPECT_EQ(run.deliveries.size(), 1U);
+  EXPECT_EQ(stop, ReplayPort::Stop::kDiscontinuity);
+  EXPECT_EQ(recorded.discontinuities.size(), 1U);
+}
+
+// A timestamp near INT64_MAX used to overflow the clock and loop for ever: such a record is skipped
+// (strict mode: the replay ends there) and the replay ends one second after the last frame it replayed.
+TEST(hal, ReplaySkipsRecordsBeyondTheClocksRange) {
+  const std::string log =
+      "(1700000000.000000) can0 0B0#01\n"
+      "(9223372036854.775807) can0 0B1#02\n"
+      "(1700000000.003000) can0 0C0#03\n";
+  RecordingDiscontinuities recorded;
+  ReplayPort::Stop stop{};
+  const ReplayRun run = drive_log(log, ReplayOptions{}, recorded, stop);
+  ASSERT_EQ(run.deliveries.size(), 2U);
+  EXPECT_EQ(run.deliveries[1].frame.frame.id, 0x0C0U);
+  EXPECT_EQ(run.ticks, 1004U);
+  ASSERT_EQ(recorded.discontinuities.size(), 1U);
+  EXPECT_TRUE(recorded.discontinuities[0].beyond_clock);
+  EXPECT_EQ(recorded.discontinuities[0].line, 2U);
+
+  ReplayOptions strict;
+  strict.strict = true;
+  EXPECT_EQ(drive_log(log, strict, recorded, stop).deliveries.size(), 1U);
+  EXPECT_EQ(stop, ReplayPort::Stop::kBeyondClock);
 }
 
 TEST(hal, ReplayTurnsLoggedErrorFramesIntoBusState) {
