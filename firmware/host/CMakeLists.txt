@@ -1,6 +1,7 @@
 # mu_ecu: the ECU application on a Linux host, live on SocketCAN or offline on a candump log.
 
-add_library(mu_ecu_host STATIC command_line.cpp status_line.cpp replay_session.cpp trace_writer.cpp live_session.cpp)
+add_library(mu_ecu_host STATIC command_line.cpp status_line.cpp replay_session.cpp trace_writer.cpp live_session.cpp
+            output_file.cpp)
 target_include_directories(mu_ecu_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mu_ecu_host
   PUBLIC mu_firmware_app mu_hal_replay mu_hal_socketcan mu_canlog_stdio

@@ -17,8 +17,11 @@ const char* const kUsage =
     "  --can IFACE        run live on a SocketCAN interface (e.g. vcan0, can0), 1 ms tick\n"
     "  --duration SECONDS live only: stop after this long (default: run until SIGINT/SIGTERM)\n"
     "  --rt-priority N    live only: run under SCHED_FIFO priority N (1..99) with memory locked\n"
-    "  --replay IN.log    run offline on a candump log, on the log's time, as fast as the CPU allows\n"
-    "  --out OUT.log      replay only: candump log of the ECU's output frames\n"
+    "  --replay IN.log    run offline on a candump log, on the log's time, as fast as the CPU allows;\n"
+    "                     - reads standard input\n"
+    "  --out OUT.log      replay only: candump log of the ECU's output frames; - writes standard output.\n"
+    "                     Outputs appear under their names only when the replay succeeded, and never\n"
+    "                     overwrite an input or each other\n"
     "  --tx-interface N   replay only: interface name written on the output lines (default can0)\n"
     "  --tick-jitter US   replay only: run each 1 ms tick up to US microseconds (0..499) late, at random, "
     "as\n"
@@ -32,7 +35,7 @@ const char* const kUsage =
     "  --calib FILE       calibration file (format mu_ecu-calibration-1); default: compiled-in\n"
     "  --quiet            no status line per second on stderr\n"
     "exit status: 0 done, 1 a file, interface or calibration could not be used or --strict stopped the\n"
-    "             replay, 2 bad command line\n";
+    "             replay, 2 bad command line (also: an output that is an input or another output)\n";
 
 namespace {
 
@@ -255,6 +258,20 @@ class Parser {
 };
 
 }  // namespace
+
+std::vector<NamedFile> named_files(const Options& options) {
+  std::vector<NamedFile> files;
+  const auto add = [&](const char* option, const std::string& path, bool output) {
+    if (!path.empty()) {
+      files.push_back(NamedFile{option, path, output});
+    }
+  };
+  add("--replay", options.replay_path, false);
+  add("--calib", options.calibration_path, false);
+  add("--out", options.out_path, true);
+  add("--trace", options.trace_path, true);
+  return files;
+}
 
 bool parse_command_line(int argc, const char* const* argv, Options& out, std::string& error) {
   Options options;

@@ -3,6 +3,9 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include "output_file.hpp"
 
 namespace mu::host {
 
@@ -29,5 +32,8 @@ extern const char* const kUsage;
 
 // False with `error` set for anything that is not exactly one valid mode with its options.
 bool parse_command_line(int argc, const char* const* argv, Options& out, std::string& error);
+
+// The files the options name, inputs and outputs, for the check that no output overwrites another.
+std::vector<NamedFile> named_files(const Options& options);
 
 }  // namespace mu::host

@@ -2,7 +2,7 @@
 //   mu_ecu --can vcan0                           live on SocketCAN, 1 ms tick on CLOCK_MONOTONIC
 //   mu_ecu --replay in.log --out out.log         offline on a candump log, on the log's time
 // Exit status: 0 done, 1 a file, interface or calibration could not be used (or --strict stopped the
-// replay), 2 bad command line.
+// replay), 2 bad command line (an output that is also an input or another output included).
 
 #include <cstdio>
 #include <exception>
@@ -42,6 +42,11 @@ int run(int argc, char** argv) {
   if (options.mode == mu::host::Mode::kHelp) {
     std::fputs(mu::host::kUsage, stdout);
     return 0;
+  }
+  error = mu::host::find_overwritten_file(mu::host::named_files(options));
+  if (!error.empty()) {
+    std::fprintf(stderr, "mu_ecu: %s\n%s", error.c_str(), mu::host::kUsage);
+    return kExitUsage;
   }
   mu::est::Calibration<float> calibration{};
   if (!load_calibration(options, calibration)) {

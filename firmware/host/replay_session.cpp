@@ -10,11 +10,20 @@
 #include "app/ecu.hpp"
 #include "app/replay_driver.hpp"
 #include "hal/stdio_stream.hpp"
+#include "output_file.hpp"
 #include "status_line.hpp"
 #include "trace_writer.hpp"
 
 namespace mu::host {
 namespace {
+
+// The name of a file in messages: "-" is a standard stream.
+std::string shown(const std::string& path, bool output) {
+  if (path != kStandardStream) {
+    return path;
+  }
+  return output ? "<stdout>" : "<stdin>";
+}
 
 std::string log_seconds(std::int64_t time_us) {
   char text[32];
@@ -30,7 +39,7 @@ class LogProblemReporter final : public canlog::DiagnosticSink, public hal::Disc
   static constexpr std::size_t kMaxShown = 20;
 
   explicit LogProblemReporter(const Options& options)
-      : name_(options.replay_path), max_gap_us_(options.max_gap_us), strict_(options.strict) {}
+      : name_(shown(options.replay_path, false)), max_gap_us_(options.max_gap_us), strict_(options.strict) {}
 
   void report(const canlog::Diagnostic& diagnostic) override {
     if (!showing()) {
@@ -91,27 +100,20 @@ class LogProblemReporter final : public canlog::DiagnosticSink, public hal::Disc
   std::size_t reported_ = 0;
 };
 
-// Closes on every path out of the session.
-class File {
+// The replay log, "-" for standard input; closed on every path out of the session.
+class InputFile {
  public:
-  // An empty path opens nothing (get() is nullptr).
-  File(const std::string& path, const char* mode)
-      : file_(path.empty() ? nullptr : std::fopen(path.c_str(), mode)) {}
-  ~File() {
-    if (file_ != nullptr) {
+  explicit InputFile(const std::string& path)
+      : file_(path == kStandardStream ? stdin : std::fopen(path.c_str(), "rb")) {}
+  ~InputFile() {
+    if (file_ != nullptr && file_ != stdin) {
       static_cast<void>(std::fclose(file_));
     }
   }
-  File(const File&) = delete;
-  File& operator=(const File&) = delete;
+  InputFile(const InputFile&) = delete;
+  InputFile& operator=(const InputFile&) = delete;
 
   std::FILE* get() const { return file_; }
-  // Flushes and closes; false (errno set) when buffered output could not be written.
-  bool close() {
-    std::FILE* file = file_;
-    file_ = nullptr;
-    return std::fclose(file) == 0;
-  }
 
  private:
   std::FILE* file_;
@@ -200,18 +202,21 @@ ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::
 }
 
 int run_replay_session(const Options& options, const est::Calibration<float>& calibration) {
-  File input(options.replay_path, "rb");
+  const std::string input_name = shown(options.replay_path, false);
+  const std::string output_name = shown(options.out_path, true);
+  const std::string trace_name = shown(options.trace_path, true);
+  InputFile input(options.replay_path);
   if (input.get() == nullptr) {
-    return fail("cannot read replay log", options.replay_path, errno);
+    return fail("cannot read replay log", input_name, errno);
   }
-  File output(options.out_path, "wb");
-  if (output.get() == nullptr) {
-    return fail("cannot write output log", options.out_path, errno);
+  OutputFile output(options.out_path);
+  if (!output.open()) {
+    return fail("cannot write output log", output_name, errno);
   }
   const bool tracing = !options.trace_path.empty();
-  File trace(options.trace_path, "w");  // no file (nullptr) without --trace
-  if (tracing && trace.get() == nullptr) {
-    return fail("cannot write trace", options.trace_path, errno);
+  OutputFile trace(options.trace_path);  // no file (nullptr) without --trace
+  if (tracing && !trace.open()) {
+    return fail("cannot write trace", trace_name, errno);
   }
   TraceWriter trace_writer(trace.get());
   bool trace_ok = !tracing || trace_writer.write_header();
@@ -237,32 +242,33 @@ int run_replay_session(const Options& options, const est::Calibration<float>& ca
       replay_log(source, sink, &reporter, calibration, replay_options, status, jitter, observer);
   const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall_start;
 
+  // Every return before the commits leaves the outputs' final names as they were.
   if (source.error() != 0) {
-    return fail("error reading replay log", options.replay_path, source.error());
+    return fail("error reading replay log", input_name, source.error());
   }
   if (summary.stop != hal::ReplayPort::Stop::kNone) {
-    std::fprintf(stderr, "mu_ecu: --strict: replay of '%s' stopped at %s\n", options.replay_path.c_str(),
+    std::fprintf(stderr, "mu_ecu: --strict: replay of '%s' stopped at %s\n", input_name.c_str(),
                  stop_reason(summary.stop));
     return 1;
   }
   if (!summary.has_records) {
     std::fprintf(stderr, "mu_ecu: replay log '%s' holds no CAN frames (%zu malformed lines)\n",
-                 options.replay_path.c_str(), summary.malformed_lines);
+                 input_name.c_str(), summary.malformed_lines);
     return 1;
   }
   if (summary.output_failed) {
-    return fail("cannot write output log", options.out_path, sink.error());
-  }
-  errno = 0;
-  if (!output.close()) {
-    return fail("cannot write output log", options.out_path, errno != 0 ? errno : EIO);
+    return fail("cannot write output log", output_name, sink.error());
   }
   if (tracing && !trace_ok) {
-    return fail("cannot write trace", options.trace_path, trace_writer.error());
+    return fail("cannot write trace", trace_name, trace_writer.error());
   }
   errno = 0;
-  if (tracing && !trace.close()) {
-    return fail("cannot write trace", options.trace_path, errno != 0 ? errno : EIO);
+  if (!output.commit()) {
+    return fail("cannot write output log", output_name, errno != 0 ? errno : EIO);
+  }
+  errno = 0;
+  if (tracing && !trace.commit()) {
+    return fail("cannot write trace", trace_name, errno != 0 ? errno : EIO);
   }
   print_summary(summary, wall.count());
   return 0;

@@ -114,6 +114,7 @@ if(TARGET mu_ecu)
     --tick-jitter 400 --seed 7 STDERR "replay done")
   hal_mu_ecu_cli(quiet EXIT 0 ARGS --quiet --replay ${data}/malformed.log --out ${out}/quiet.log
     STDERR "replay done" REJECT "mu_ecu t ")
+
   # Logs the tests write themselves (run_and_check.cmake), each test its own files as ctest runs them in
   # parallel: a frame line at 0 s, and one at 1.7e9 s.
   set(line0 "(0.000000) can0 0B0#0011223344556677\\n")
@@ -124,7 +125,7 @@ if(TARGET mu_ecu)
     ARGS --quiet --replay ${out}/epoch_gap.log --out ${out}/epoch_gap_out.log
     STDERR "epoch_gap.log:2: timestamp jumps ahead from 0.000000 s to 1700000000.000000 s, more than --max-gap 5.000000 s: a discontinuity. the clock jumps to it and the ECU's timing restarts there\n.* 1 timestamp discontinuities")
   hal_mu_ecu_cli(strict_stops_at_a_discontinuity EXIT 1 TIMEOUT 30
-    WRITE_FILES ${out}/strict_gap.log WRITE_TEXTS "${line0}${epoch_line}"
+    WRITE_FILES ${out}/strict_gap.log WRITE_TEXTS "${line0}${epoch_line}" ABSENT ${out}/strict_gap_out.log
     ARGS --quiet --strict --replay ${out}/strict_gap.log --out ${out}/strict_gap_out.log
     STDERR "discontinuity. replay stopped \\(--strict\\)\nmu_ecu: --strict: replay of '[^']*strict_gap.log' stopped at a timestamp discontinuity\n$")
   hal_mu_ecu_cli(max_gap_is_configurable EXIT 0 TIMEOUT 30
@@ -143,6 +144,40 @@ if(TARGET mu_ecu)
   hal_mu_ecu_cli(bad_max_gap EXIT 2 ARGS --replay ${data}/malformed.log --out ${out}/x.log --max-gap 0
     STDERR "--max-gap: \"0\" is not a positive number of seconds")
   hal_mu_ecu_cli(strict_is_for_replay EXIT 2 ARGS --can vcan0 --strict STDERR "--strict is for --replay only")
+
+  # Outputs never overwrite an input or each other, by any name; a failed run leaves no file behind.
+  foreach(way same symlink hard_link)
+    set(input ${out}/own_${way}.log)
+    set(output ${input})
+    set(link_args)
+    if(NOT way STREQUAL "same")
+      string(TOUPPER ${way} kind)
+      set(output ${out}/own_${way}_link.log)
+      set(link_args ${kind} ${output})
+    endif()
+    hal_mu_ecu_cli(out_is_the_input_${way} EXIT 2 WRITE_FILES ${input} WRITE_TEXTS "${line0}" UNCHANGED ${link_args}
+      ARGS --replay ${input} --out ${output}
+      STDERR "mu_ecu: --out '[^']*' is the same file as --replay '[^']*own_${way}.log': refusing to overwrite it\n")
+  endforeach()
+  hal_mu_ecu_cli(trace_is_the_input EXIT 2 WRITE_FILES ${out}/traced_in.log WRITE_TEXTS "${line0}" UNCHANGED
+    ARGS --replay ${out}/traced_in.log --out ${out}/traced_in_out.log --trace ${out}/traced_in.log
+    STDERR "mu_ecu: --trace '[^']*traced_in.log' is the same file as --replay '[^']*traced_in.log'")
+  hal_mu_ecu_cli(trace_is_the_out EXIT 2 WRITE_FILES ${out}/both_in.log WRITE_TEXTS "${line0}" ABSENT ${out}/both.log
+    ARGS --replay ${out}/both_in.log --out ${out}/both.log --trace ${out}/./both.log
+    STDERR "mu_ecu: --trace '[^']*both.log' is the same file as --out '[^']*both.log'")
+  hal_mu_ecu_cli(out_is_the_calibration EXIT 2 WRITE_FILES ${out}/calib_in.log ${out}/calib_in.json
+    WRITE_TEXTS "${line0}" "{}" UNCHANGED
+    ARGS --replay ${out}/calib_in.log --calib ${out}/calib_in.json --out ${out}/calib_in.json
+    STDERR "mu_ecu: --out '[^']*calib_in.json' is the same file as --calib")
+  # The output of a failed run does not replace the file that was there, nor is it left half-written.
+  hal_mu_ecu_cli(failed_run_keeps_the_old_output EXIT 1 TIMEOUT 30 WRITE_FILES ${out}/kept_in.log ${out}/kept.log
+    WRITE_TEXTS "${line0}${epoch_line}" "an older output\\n" UNCHANGED
+    ARGS --quiet --strict --replay ${out}/kept_in.log --out ${out}/kept.log STDERR "stopped at a timestamp discontinuity")
+  hal_mu_ecu_cli(replay_from_standard_input EXIT 0 WRITE_FILES ${out}/from_stdin.log WRITE_TEXTS "${line0}"
+    STDIN ${out}/from_stdin.log ARGS --quiet --replay - --out ${out}/from_stdin_out.log
+    STDERR "replay done: [^\n]* 1 frames in")
+  hal_mu_ecu_cli(out_to_standard_output EXIT 0 WRITE_FILES ${out}/to_stdout.log WRITE_TEXTS "${line0}"
+    ARGS --quiet --replay ${out}/to_stdout.log --out - STDOUT "^\\(0000000000.001000\\) can0 300#" STDERR "replay done")
 
   # No AF_CAN in this kernel, or no such interface in one that has it: both refuse with the reason.
   hal_mu_ecu_cli(missing_interface EXIT 1 ARGS --can mu_nosuch0 --duration 1
