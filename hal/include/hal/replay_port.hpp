@@ -90,7 +90,7 @@ class ReplayPort final : public CanPort {
   // Latest log time replayed (about 73,000 years): clock, tail and tick stay far from overflow.
   static constexpr std::int64_t kMaxTimeUs = std::numeric_limits<std::int64_t>::max() / 4;
 
-  // Why the replay ended before the end of its input (strict mode, or records beyond kMaxTimeUs).
+  // What made strict mode end the replay before the end of its input.
   enum class Stop : std::uint8_t { kNone, kMalformedLine, kDiscontinuity, kBeyondClock };
 
   struct Counters {
@@ -133,7 +133,7 @@ class ReplayPort final : public CanPort {
   bool input_exhausted() const { return input_exhausted_; }
   // The output sink refused a write; everything after it was dropped (and counted as tx_errors).
   bool output_failed() const { return output_failed_; }
-  // Strict mode, or a record beyond kMaxTimeUs: the input was not replayed to its end.
+  // Not kNone once strict mode ended the replay before the end of its input.
   Stop stop() const { return stop_; }
 
   const Counters& counters() const { return counters_; }
