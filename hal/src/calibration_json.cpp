@@ -112,6 +112,25 @@ std::string range_text(const Range& range) {
          (range.high_included ? "]" : ")");
 }
 
+// " <unit>" after a number, nothing for a unitless one.
+std::string unit_suffix(const std::string& unit) { return unit.empty() ? std::string() : " " + unit; }
+
+double json_number(double value) { return value; }
+
+// The shortest decimal that reads back to the same float, so a float file or message shows 0.1, not
+// 0.10000000149.
+double json_number(float value) {
+  char text[32];
+  for (int digits = 1; digits <= std::numeric_limits<float>::max_digits10; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, static_cast<double>(value));
+    const double candidate = std::strtod(text, nullptr);
+    if (static_cast<float>(candidate) == value) {
+      return candidate;
+    }
+  }
+  return static_cast<double>(value);  // NaN: written as null, which the reader refuses
+}
+
 // --------------------------------------------------------------------------------------- enumerations
 
 template <typename Enum>
@@ -306,43 +325,75 @@ void visit_calibration(Visitor& root, Cal& c) {
   root.section("timing", [&c](auto& s) { s.physical("nominal_dt", c.nominal_dt, kSecond, kPositive); });
 }
 
-// The file field (or section) that a validate() result concerns.
-const char* validation_field(est::CalibrationError error) {
+// The file field (or section) that a validate() result concerns, and the unit in which a range check's
+// value and range are shown ("" for a ratio or a unitless field).
+struct ValidationSubject {
+  const char* field;
+  const char* unit;
+};
+
+ValidationSubject validation_subject(est::CalibrationError error) {
   switch (error) {
     case est::CalibrationError::kNone:
-      return "";
-    case est::CalibrationError::kVehicleGeometry:
+      return {"", ""};
     case est::CalibrationError::kVehicleMass:
-      return "vehicle";
+      return {"vehicle.mass", kKilogram.name};
+    case est::CalibrationError::kYawInertia:
+      return {"vehicle.yaw_inertia", kKilogramSquareMetre.name};
+    case est::CalibrationError::kWheelbase:
+      return {"vehicle", kMetre.name};
+    case est::CalibrationError::kTrackFront:
+      return {"vehicle.track_front", kMetre.name};
+    case est::CalibrationError::kTrackRear:
+      return {"vehicle.track_rear", kMetre.name};
+    case est::CalibrationError::kCgHeight:
+      return {"vehicle.cg_height", kMetre.name};
     case est::CalibrationError::kRollingRadius:
-      return "vehicle.rolling_radius";
+      return {"vehicle.rolling_radius", kMetre.name};
+    case est::CalibrationError::kWheelInertia:
+      return {"vehicle.wheel_inertia", kKilogramSquareMetre.name};
     case est::CalibrationError::kSteeringRatio:
-      return "vehicle.steering_ratio";
+      return {"vehicle.steering_ratio", ""};
+    case est::CalibrationError::kRollingResistance:
+      return {"vehicle.rolling_resistance", ""};
+    case est::CalibrationError::kDragArea:
+      return {"vehicle.aero_drag_area", kSquareMetre.name};
+    case est::CalibrationError::kAirDensity:
+      return {"vehicle.air_density", kKilogramPerCubicMetre.name};
+    case est::CalibrationError::kCgPosition:
+    case est::CalibrationError::kTrackRatio:
+    case est::CalibrationError::kWheelSize:
+      return {"vehicle", ""};
     case est::CalibrationError::kLowSpeedMode:
       // The per-field ranges already require positive values; what is left is enter < exit.
-      return "vehicle.low_speed_enter_below";
+      return {"vehicle.low_speed_enter_below", ""};
     case est::CalibrationError::kLoadTransfer:
-      return "vehicle";
+      return {"vehicle", ""};
     case est::CalibrationError::kMotion:
-      return "motion";
+      return {"motion", ""};
     case est::CalibrationError::kTypicalRoads:
-      return "roads.typical";
+      return {"roads.typical", ""};
     case est::CalibrationError::kFilterNoise:
     case est::CalibrationError::kFilterBounds:
     case est::CalibrationError::kSigmaPoints:
-      return "filter";
+      return {"filter", ""};
     case est::CalibrationError::kInputLimits:
-      return "limits";
+      return {"limits", ""};
     case est::CalibrationError::kExcitation:
-      return "excitation";
+      return {"excitation", ""};
     case est::CalibrationError::kStatus:
-      return "status";
+      return {"status", ""};
     case est::CalibrationError::kTimeStep:
-      return "timing.nominal_dt";
+    case est::CalibrationError::kTimeStepClamped:
+      return {"timing.nominal_dt", kSecond.name};
     case est::CalibrationError::kTyreNominalLoad:
-      return "tyre.nominal_load";
+      return {"tyre.nominal_load", kNewton.name};
+    case est::CalibrationError::kSlipStiffnessScale:
+      return {"tyre.slip_stiffness_scale", ""};
+    case est::CalibrationError::kCorneringStiffnessScale:
+      return {"tyre.cornering_stiffness_scale", ""};
   }
-  return "";
+  return {"", ""};
 }
 
 // ------------------------------------------------------------------------------------------- reading
@@ -601,7 +652,6 @@ class SectionReader {
              const Range& range, Scalar& field) {
     const Scalar rounded = static_cast<Scalar>(value);
     const long double stored = static_cast<long double>(rounded);
-    const std::string unit_suffix = unit.empty() ? std::string() : " " + unit;
     // Only worth saying when rounding is what moved the value out of range (1e-50 is 0 in float).
     const std::string rounding = range.contains(value)
                                      ? " (" + number_text(stored) + " as " + scalar_name(rounded) + ")"
@@ -609,7 +659,7 @@ class SectionReader {
     if (!std::isfinite(rounded)) {
       fail(path, "value " + shown + " is not finite as " + scalar_name(rounded));
     } else if (!range.contains(stored)) {
-      fail(path, "value " + shown + rounding + " is outside " + range_text(range) + unit_suffix);
+      fail(path, "value " + shown + rounding + " is outside " + range_text(range) + unit_suffix(unit));
     } else {
       field = rounded;
     }
@@ -738,10 +788,19 @@ void read_calibration(const Json& root, est::Calibration<Scalar>& calibration, D
 
 template <typename Scalar>
 void check_validity(const est::Calibration<Scalar>& calibration, Diagnostics& diagnostics) {
-  const est::CalibrationError error = est::validate(calibration);
-  if (error != est::CalibrationError::kNone) {
-    diagnostics.fail(validation_field(error), est::to_string(error));
+  const est::CalibrationFinding<Scalar> finding = est::diagnose(calibration);
+  if (finding.error == est::CalibrationError::kNone) {
+    return;
   }
+  const ValidationSubject subject = validation_subject(finding.error);
+  std::string reason = est::to_string(finding.error);
+  if (finding.ranged) {
+    const std::string unit = unit_suffix(subject.unit);
+    const Range range{json_number(finding.range.low), true, json_number(finding.range.high), true};
+    reason +=
+        ": " + number_text(json_number(finding.value)) + unit + " is outside " + range_text(range) + unit;
+  }
+  diagnostics.fail(subject.field, reason);
 }
 
 bool read_file(const std::string& path, std::string& text) {
@@ -758,21 +817,6 @@ bool read_file(const std::string& path, std::string& text) {
 }
 
 // ------------------------------------------------------------------------------------------- writing
-
-double json_number(double value) { return value; }
-
-// The shortest decimal that reads back to the same float, so a float file shows 0.1, not 0.10000000149.
-double json_number(float value) {
-  char text[32];
-  for (int digits = 1; digits <= std::numeric_limits<float>::max_digits10; ++digits) {
-    std::snprintf(text, sizeof text, "%.*g", digits, static_cast<double>(value));
-    const double candidate = std::strtod(text, nullptr);
-    if (static_cast<float>(candidate) == value) {
-      return candidate;
-    }
-  }
-  return static_cast<double>(value);  // NaN: written as null, which the reader refuses
-}
 
 template <typename Scalar>
 class SectionWriter {

@@ -9,9 +9,10 @@ add_executable(calibration_write_default write_default_calibration.cpp)
 target_link_libraries(calibration_write_default PRIVATE mu_calibration_json mu_warnings)
 
 mu_add_gtest(calibration_test
-  SOURCES test_round_trip.cpp test_errors.cpp test_units.cpp test_default_file.cpp
+  SOURCES test_round_trip.cpp test_errors.cpp test_units.cpp test_default_file.cpp test_plausibility.cpp
   LIBS mu_calibration_json nlohmann_json::nlohmann_json)
 target_compile_definitions(calibration_test PRIVATE
+  MU_CALIBRATION_DIR="${PROJECT_SOURCE_DIR}/firmware/calibration"
   MU_DEFAULT_CALIBRATION_FILE="${PROJECT_SOURCE_DIR}/firmware/calibration/c_class_default.json"
   MU_WRITE_DEFAULT_CALIBRATION="$<TARGET_FILE:calibration_write_default>")
 

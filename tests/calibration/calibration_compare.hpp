@@ -233,7 +233,7 @@ est::Calibration<Scalar> every_field_changed() {
   c.limits.max_wheel_speed_step = S(2.5);
   c.limits.frozen_steps = 1;
   c.limits.frozen_min_speed = S(4);
-  c.nominal_dt = S(0.005);
+  c.nominal_dt = S(0.04) / S(3);
   return c;
 }
 

@@ -244,6 +244,57 @@ TEST(calibration, ValidateErrorsSurfaceWithAField) {
   }
 }
 
+// The message names the field, what is implausible, the value and the range, in the field's unit.
+TEST(calibration, LoaderNamesTheImplausibleValueAndItsRange) {
+  struct Message {
+    const char* members;
+    const char* field;
+    const char* message;
+  };
+  const Message messages[] = {
+      {R"("vehicle": {"cg_height": {"value": 540, "unit": "m"}})", "vehicle.cg_height",
+       "bad.json: vehicle.cg_height: CG height implausible for a road vehicle: 540 m is outside [0.2, 1.5] "
+       "m"},
+      {R"("vehicle": {"mass": {"value": 1000000, "unit": "kg"}})", "vehicle.mass",
+       "bad.json: vehicle.mass: vehicle mass implausible for a road vehicle: 1000000 kg is outside "
+       "[300, 5000] kg"},
+      {R"("vehicle": {"rolling_radius": {"value": 1e-6, "unit": "mm"}})", "vehicle.rolling_radius",
+       "bad.json: vehicle.rolling_radius: rolling radius implausible for a road vehicle's wheel: 1e-09 m is "
+       "outside [0.15, 0.6] m"},
+      {R"("vehicle": {"cg_to_front_axle": {"value": 1, "unit": "mm"},)"
+       R"( "cg_to_rear_axle": {"value": 1, "unit": "mm"}})",
+       "vehicle",
+       "bad.json: vehicle: wheelbase (cg_to_front_axle + cg_to_rear_axle) implausible for a road vehicle: "
+       "0.002 m is outside [1.5, 4.5] m"},
+      {R"("timing": {"nominal_dt": {"value": 1, "unit": "s"}})", "timing.nominal_dt",
+       "bad.json: timing.nominal_dt: nominal time step must lie between the 10 ms input and the 20 ms "
+       "output frame cycles: 1 s is outside [0.01, 0.02] s"},
+      {R"("tyre": {"slip_stiffness_scale": 17.8})", "tyre.slip_stiffness_scale",
+       "bad.json: tyre.slip_stiffness_scale: tyre slip stiffness scale implausible for road tyres: 17.8 is "
+       "outside [0.5, 2]"},
+      {R"("tyre": {"cornering_stiffness_scale": 0.1})", "tyre.cornering_stiffness_scale",
+       "bad.json: tyre.cornering_stiffness_scale: tyre cornering stiffness scale implausible for road "
+       "tyres: 0.1 is outside [0.5, 2]"},
+      {R"("vehicle": {"cg_to_front_axle": {"value": 0.25, "unit": "m"},)"
+       R"( "cg_to_rear_axle": {"value": 2.25, "unit": "m"}})",
+       "vehicle",
+       "bad.json: vehicle: the CG must lie between the axles (cg_to_front_axle / wheelbase): 0.1 is "
+       "outside [0.2, 0.8]"},
+      {R"("motion": {"dt_max": {"value": 5, "unit": "ms"}})", "timing.nominal_dt",
+       "bad.json: timing.nominal_dt: nominal time step must lie within the motion dt clamp [dt_min, dt_max]: "
+       "0.01 s is outside [0.001, 0.005] s"},
+  };
+  for (const Message& m : messages) {
+    SCOPED_TRACE(m.members);
+    EXPECT_EQ(expect_refused(with_format(m.members), m.field), m.message);
+  }
+  // A float calibration shows its bounds as written, not as their nearest floats (0.200000003).
+  expect_contains(
+      expect_refused<float>(with_format(R"("vehicle": {"cg_height": {"value": 540, "unit": "m"}})"),
+                            "vehicle.cg_height"),
+      "540 m is outside [0.2, 1.5] m");
+}
+
 TEST(calibration, LoadNamesAFileThatCannotBeRead) {
   const std::string path = "/nonexistent-mu-calibration-dir/missing.json";
   Calibration<double> out;

@@ -5,6 +5,7 @@
 // (hal/calibration_json.hpp). validate() is the single place that decides whether a calibration is
 // usable, so the firmware can refuse a bad one before the estimator ever sees it.
 
+#include <cstddef>
 #include <cstdint>
 
 #include "estimator/motion_estimator.hpp"
@@ -25,12 +26,93 @@ enum class TyreSet : std::uint8_t {
 // passenger-car tyre of the same class, fitted around the same design load.
 template <typename Scalar>
 constexpr Scalar kTyreSetNominalLoad = static_cast<Scalar>(4000.0L);
-// A road vehicle's tyre: from a small city car's (about 2 kN) to a heavy SUV's or van's (about 9 kN),
-// with margin [N].
+
+// The values a physical parameter can take on a road vehicle, from a small city car or quadricycle to a
+// heavy SUV or a 3.5 t van, with margin: a value outside is a unit mix-up or a typo (cg_height 540 for
+// 540 mm), not a car, and the estimator's model would run on it without noticing. Closed, so a file
+// can give a bound itself; NaN lies in none.
 template <typename Scalar>
-constexpr Scalar kMinTyreNominalLoad = static_cast<Scalar>(1000.0L);
+struct PlausibleRange {
+  Scalar low;
+  Scalar high;
+  constexpr bool contains(Scalar value) const { return value >= low && value <= high; }
+};
+
 template <typename Scalar>
-constexpr Scalar kMaxTyreNominalLoad = static_cast<Scalar>(15000.0L);
+constexpr PlausibleRange<Scalar> plausible(long double low, long double high) {
+  return PlausibleRange<Scalar>{math::lit<Scalar>(low), math::lit<Scalar>(high)};
+}
+
+// The ranges of VehicleParams (vehicle_model.hpp) and of the Calibration fields below; validate()
+// checks each, first the fields one by one, then what they must satisfy together.
+// vehicle.mass [kg]: a 400 kg quadricycle to a loaded 3.5 t van or a 4 t armoured SUV.
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kMassRange = plausible<Scalar>(300.0L, 5000.0L);
+// vehicle.yaw_inertia [kg m^2]: m k^2 with the radius of gyration k from 0.3 to 0.6 of the wheelbase,
+// over the mass and wheelbase ranges.
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kYawInertiaRange = plausible<Scalar>(50.0L, 40000.0L);
+// vehicle.cg_to_front_axle + cg_to_rear_axle, the wheelbase [m]: a two-seat city car's 1.8 m to a
+// long-wheelbase van's 4.3 m.
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kWheelbaseRange = plausible<Scalar>(1.5L, 4.5L);
+// vehicle.track_front, vehicle.track_rear [m]: a quadricycle's 1.1 m to a wide SUV's 1.8 m.
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kTrackRange = plausible<Scalar>(0.9L, 2.2L);
+// vehicle.cg_height [m]: a sports car's 0.4 m to a loaded high-roof van's 1.1 m.
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kCgHeightRange = plausible<Scalar>(0.2L, 1.5L);
+// vehicle.rolling_radius [m]: a 10-inch city-car wheel's 0.25 m to a 37-inch off-road tyre's 0.47 m.
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kRollingRadiusRange = plausible<Scalar>(0.15L, 0.6L);
+// vehicle.wheel_inertia [kg m^2]: one wheel with its share of the driveline, a city car's 13-inch steel
+// wheel (about 0.4) to a van's twin rear wheels (about 5).
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kWheelInertiaRange = plausible<Scalar>(0.1L, 10.0L);
+// vehicle.steering_ratio [-]: a sports car's quick rack (about 11) to a van's slow one (about 24).
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kSteeringRatioRange = plausible<Scalar>(8.0L, 30.0L);
+// vehicle.rolling_resistance [-]: 0 leaves it out; road tyres take 0.006-0.015 on asphalt, up to about
+// 0.03 on a rough road.
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kRollingResistanceRange = plausible<Scalar>(0.0L, 0.05L);
+// vehicle.aero_drag_area, C_d A [m^2]: a small efficient car's 0.45 to a high-roof van's 2.2.
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kDragAreaRange = plausible<Scalar>(0.2L, 3.0L);
+// vehicle.air_density [kg/m^3]: warm air on a 5000 m pass (0.74) to -40 degC at sea level (1.51).
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kAirDensityRange = plausible<Scalar>(0.7L, 1.6L);
+// tyre.nominal_load [N]: a small city car's tyre (about 2 kN) to a heavy SUV's or van's (about 9 kN).
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kTyreNominalLoadRange = plausible<Scalar>(1000.0L, 15000.0L);
+// tyre.slip_stiffness_scale, tyre.cornering_stiffness_scale [-]: road tyres' stiffness per unit peak
+// force lies within a factor of two of the 205/60R15 set's (winter tyres softer, low-profile and SUV
+// tyres stiffer; the plant's three cars: 0.93 to 1.43).
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kStiffnessScaleRange = plausible<Scalar>(0.5L, 2.0L);
+// timing.nominal_dt [s]: the input frames (mu_ecu.dbc: ESC, SAS, PT, INS) come every 10 ms, so a
+// shorter step sees one frame twice and the derivatives of the yaw rate and the wheel speeds alternate
+// between 0 and twice their value; the per-wheel outputs (0x301-0x303) leave every 20 ms, so a longer
+// step leaves them without a new estimate.
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kNominalDtRange = plausible<Scalar>(0.01L, 0.02L);
+
+// Together:
+// cg_to_front_axle / wheelbase [-]: the CG lies between the axles, with 20 % to 80 % of the static load
+// on the front axle (a rear-engined sports car about 40 %, a front-heavy saloon 62 %, a van loaded at
+// the back 35 %).
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kCgPositionRange = plausible<Scalar>(0.2L, 0.8L);
+// track_front / track_rear [-]: a road vehicle's axles differ by a few per cent, a van's with twin rear
+// wheels by about 10 %.
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kTrackRatioRange = plausible<Scalar>(0.8L, 1.25L);
+// 2 rolling_radius / wheelbase [-]: the front and the rear wheel of one side must not meet, with room
+// for the body between them (a two-seat city car 0.3, an off-road SUV on 40-inch tyres 0.42), and no
+// road vehicle rolls on wheels that small for its length (a long-wheelbase van on 15-inch ones 0.15).
+template <typename Scalar>
+constexpr PlausibleRange<Scalar> kWheelDiameterToWheelbaseRange = plausible<Scalar>(0.1L, 0.5L);
+// And timing.nominal_dt within [motion.dt_min, motion.dt_max] (validate()).
 
 // How equation (36) turns the per-wheel (mu_x, mu_y) into one mu_peak (method.md section 3).
 enum class FusionMode : std::uint8_t {
@@ -148,6 +230,7 @@ struct Calibration {
   MotionEstimatorParams<Scalar> motion{};
   TyreSet tyre = TyreSet::kPacejka2006;
   // Nominal load F_z0 of the car's tyres [N] (tyre_model.hpp): the set is scaled to it by load similarity.
+  // The plausible ranges of these and of the vehicle's fields are the k...Range constants above.
   Scalar tyre_nominal_load = kTyreSetNominalLoad<Scalar>;
   // The car's tyre's slip and cornering stiffness per unit peak force at its nominal load, relative to
   // the set's (MF 2006 lambda_Kx, lambda_Ky; tyre_model.hpp) [-]. The 205/60R15 set: 17.8 and 11.6 per
@@ -195,10 +278,21 @@ TypicalRoadSet<Scalar> typical_roads(const Calibration<Scalar>& calibration) {
 // field paths so that a loader can report them.
 enum class CalibrationError : std::uint8_t {
   kNone,
-  kVehicleGeometry,
   kVehicleMass,
+  kYawInertia,
+  kWheelbase,
+  kTrackFront,
+  kTrackRear,
+  kCgHeight,
   kRollingRadius,
+  kWheelInertia,
   kSteeringRatio,
+  kRollingResistance,
+  kDragArea,
+  kAirDensity,
+  kCgPosition,
+  kTrackRatio,
+  kWheelSize,
   kLowSpeedMode,
   kLoadTransfer,
   kMotion,
@@ -210,8 +304,40 @@ enum class CalibrationError : std::uint8_t {
   kStatus,
   kInputLimits,
   kTimeStep,
+  kTimeStepClamped,
   kTyreNominalLoad,
+  kSlipStiffnessScale,
+  kCorneringStiffnessScale,
 };
+
+// The first problem of a calibration. For a range check it also carries the value checked (in the
+// field's unit, or the ratio of a check between fields) and the range it left, so that a loader can
+// show both.
+template <typename Scalar>
+struct CalibrationFinding {
+  CalibrationError error = CalibrationError::kNone;
+  bool ranged = false;
+  Scalar value = Scalar(0);
+  PlausibleRange<Scalar> range{Scalar(0), Scalar(0)};
+};
+
+template <typename Scalar>
+struct RangeCheck {
+  CalibrationError error;
+  Scalar value;
+  PlausibleRange<Scalar> range;
+};
+
+// The first of `checks` whose value is outside its range; kNone when there is none.
+template <typename Scalar, std::size_t N>
+CalibrationFinding<Scalar> first_out_of_range(const RangeCheck<Scalar> (&checks)[N]) {
+  for (const RangeCheck<Scalar>& check : checks) {
+    if (!check.range.contains(check.value)) {
+      return CalibrationFinding<Scalar>{check.error, true, check.value, check.range};
+    }
+  }
+  return CalibrationFinding<Scalar>{};
+}
 
 template <typename Scalar>
 inline constexpr std::uint8_t kDefaultTypicalRoadsPlusCobblestone = static_cast<std::uint8_t>(
@@ -222,39 +348,82 @@ bool positive(Scalar value) {
   return math::is_finite(value) && value > Scalar(0);
 }
 
+// The physical parameters one by one; a range excludes NaN and the infinities.
 template <typename Scalar>
-CalibrationError validate(const Calibration<Scalar>& c) {
+CalibrationFinding<Scalar> check_physical_ranges(const Calibration<Scalar>& c) {
   const VehicleParams<Scalar>& v = c.vehicle;
-  if (!positive(v.cg_to_front_axle) || !positive(v.cg_to_rear_axle) || !positive(v.track_front) ||
-      !positive(v.track_rear) || !positive(v.cg_height)) {
-    return CalibrationError::kVehicleGeometry;
+  const RangeCheck<Scalar> checks[] = {
+      {CalibrationError::kVehicleMass, v.mass, kMassRange<Scalar>},
+      {CalibrationError::kYawInertia, v.yaw_inertia, kYawInertiaRange<Scalar>},
+      {CalibrationError::kWheelbase, wheelbase(v), kWheelbaseRange<Scalar>},
+      {CalibrationError::kTrackFront, v.track_front, kTrackRange<Scalar>},
+      {CalibrationError::kTrackRear, v.track_rear, kTrackRange<Scalar>},
+      {CalibrationError::kCgHeight, v.cg_height, kCgHeightRange<Scalar>},
+      {CalibrationError::kRollingRadius, v.rolling_radius, kRollingRadiusRange<Scalar>},
+      {CalibrationError::kWheelInertia, v.wheel_inertia, kWheelInertiaRange<Scalar>},
+      {CalibrationError::kSteeringRatio, v.steering_ratio, kSteeringRatioRange<Scalar>},
+      {CalibrationError::kRollingResistance, v.rolling_resistance, kRollingResistanceRange<Scalar>},
+      {CalibrationError::kDragArea, c.aero_drag_area, kDragAreaRange<Scalar>},
+      {CalibrationError::kAirDensity, c.air_density, kAirDensityRange<Scalar>},
+      {CalibrationError::kTimeStep, c.nominal_dt, kNominalDtRange<Scalar>},
+      {CalibrationError::kTyreNominalLoad, c.tyre_nominal_load, kTyreNominalLoadRange<Scalar>},
+      {CalibrationError::kSlipStiffnessScale, c.tyre_slip_stiffness_scale, kStiffnessScaleRange<Scalar>},
+      {CalibrationError::kCorneringStiffnessScale, c.tyre_cornering_stiffness_scale,
+       kStiffnessScaleRange<Scalar>},
+  };
+  return first_out_of_range(checks);
+}
+
+// What the vehicle's dimensions must satisfy together. Only called once each lies in its range, so no
+// ratio divides by zero.
+template <typename Scalar>
+CalibrationFinding<Scalar> check_proportions(const Calibration<Scalar>& c) {
+  const VehicleParams<Scalar>& v = c.vehicle;
+  const Scalar length = wheelbase(v);
+  const RangeCheck<Scalar> checks[] = {
+      {CalibrationError::kCgPosition, v.cg_to_front_axle / length, kCgPositionRange<Scalar>},
+      {CalibrationError::kTrackRatio, v.track_front / v.track_rear, kTrackRatioRange<Scalar>},
+      {CalibrationError::kWheelSize, Scalar(2) * v.rolling_radius / length,
+       kWheelDiameterToWheelbaseRange<Scalar>},
+  };
+  return first_out_of_range(checks);
+}
+
+template <typename Scalar>
+CalibrationFinding<Scalar> diagnose(const Calibration<Scalar>& c) {
+  using Finding = CalibrationFinding<Scalar>;
+  const Finding ranges = check_physical_ranges(c);
+  if (ranges.error != CalibrationError::kNone) {
+    return ranges;
   }
-  if (!positive(v.mass) || !positive(v.yaw_inertia) || !positive(v.wheel_inertia)) {
-    return CalibrationError::kVehicleMass;
+  const Finding proportions = check_proportions(c);
+  if (proportions.error != CalibrationError::kNone) {
+    return proportions;
   }
-  if (!positive(v.rolling_radius)) {
-    return CalibrationError::kRollingRadius;
-  }
-  if (!positive(v.steering_ratio)) {
-    return CalibrationError::kSteeringRatio;
-  }
+  const VehicleParams<Scalar>& v = c.vehicle;
   if (!positive(v.slip_speed_floor) || !positive(v.low_speed_enter_below) ||
       !(v.low_speed_enter_below < v.low_speed_exit_above)) {
-    return CalibrationError::kLowSpeedMode;
+    return Finding{CalibrationError::kLowSpeedMode};
   }
   if (!positive(v.min_wheel_load) || !(v.roll_stiffness_front_share >= Scalar(0)) ||
       !(v.roll_stiffness_front_share <= Scalar(1))) {
-    return CalibrationError::kLoadTransfer;
+    return Finding{CalibrationError::kLoadTransfer};
   }
   const MotionEstimatorParams<Scalar>& motion = c.motion;
   if (!positive(motion.dt_min) || !(motion.dt_min < motion.dt_max) ||
       !positive(motion.max_front_steer_angle) || !positive(motion.ins_lat_velocity_sd) ||
       !(motion.max_front_steer_angle < math::lit<Scalar>(1.5707963267948966L))) {
-    return CalibrationError::kMotion;
+    return Finding{CalibrationError::kMotion};
+  }
+  // The nominal step is what the estimator takes every cycle; a clamp that excludes it would integrate
+  // every regular step with another dt than the one it took.
+  const PlausibleRange<Scalar> clamp{motion.dt_min, motion.dt_max};
+  if (!clamp.contains(c.nominal_dt)) {
+    return Finding{CalibrationError::kTimeStepClamped, true, c.nominal_dt, clamp};
   }
   constexpr std::uint8_t kAllRoads = static_cast<std::uint8_t>(kDefaultTypicalRoadsPlusCobblestone<Scalar>);
   if ((c.typical_roads & static_cast<std::uint8_t>(~kAllRoads)) != 0u || typical_roads(c).size() < 2u) {
-    return CalibrationError::kTypicalRoads;
+    return Finding{CalibrationError::kTypicalRoads};
   }
   const FilterTuning<Scalar>& f = c.filter;
   if (!positive(f.process_noise) || !positive(f.accel_noise) || !positive(f.yaw_accel_noise) ||
@@ -264,52 +433,73 @@ CalibrationError validate(const Calibration<Scalar>& c) {
       !(f.lat_velocity_error_rel >= Scalar(0)) || !positive(f.coefficient_deviation_sd) ||
       !positive(f.coefficient_deviation_noise) || !positive(f.wheel_force_noise) ||
       !positive(f.initial_variance) || !positive(f.yaw_accel_cutoff) || !positive(f.wheel_accel_cutoff)) {
-    return CalibrationError::kFilterNoise;
+    return Finding{CalibrationError::kFilterNoise};
   }
   if (!positive(f.state_min) || !(f.state_min < f.state_max) || !(f.initial_mu >= f.state_min) ||
       !(f.initial_mu <= f.state_max) || !positive(f.variance_min) || !(f.variance_min < f.variance_max) ||
       !(f.unexcited_variance_bound > f.variance_min) || !(f.unexcited_variance_bound <= f.variance_max)) {
-    return CalibrationError::kFilterBounds;
+    return Finding{CalibrationError::kFilterBounds};
   }
   if (!sigma_weights_valid(kFrictionStates, f.ukf_alpha, f.ukf_beta, f.ukf_kappa)) {
-    return CalibrationError::kSigmaPoints;
+    return Finding{CalibrationError::kSigmaPoints};
   }
   if (!positive(c.excitation.min_utilisation) || !positive(c.excitation.min_speed) ||
       !positive(c.excitation.release_fraction) || !(c.excitation.release_fraction <= Scalar(1)) ||
       !(c.excitation.min_slip_ratio >= Scalar(0)) || !(c.excitation.min_slip_angle >= Scalar(0))) {
-    return CalibrationError::kExcitation;
+    return Finding{CalibrationError::kExcitation};
   }
   if (!positive(c.status.valid_max_band_width) || !(c.status.min_informed_time >= Scalar(0)) ||
       !positive(c.status.max_mean_nis) || !positive(c.status.nis_window_time)) {
-    return CalibrationError::kStatus;
+    return Finding{CalibrationError::kStatus};
   }
   if (c.limits.frozen_steps < 1u || !positive(c.limits.max_abs_accel) ||
       !positive(c.limits.max_abs_yaw_rate) || !positive(c.limits.max_abs_steer) ||
       !positive(c.limits.max_wheel_speed)) {
-    return CalibrationError::kInputLimits;
+    return Finding{CalibrationError::kInputLimits};
   }
-  if (!positive(c.nominal_dt)) {
-    return CalibrationError::kTimeStep;
-  }
-  if (!(c.tyre_nominal_load >= kMinTyreNominalLoad<Scalar>) ||
-      !(c.tyre_nominal_load <= kMaxTyreNominalLoad<Scalar>)) {
-    return CalibrationError::kTyreNominalLoad;
-  }
-  return CalibrationError::kNone;
+  return Finding{};
 }
 
+template <typename Scalar>
+CalibrationError validate(const Calibration<Scalar>& c) {
+  return diagnose(c).error;
+}
+
+// What a CalibrationError concerns; for a range check the loader adds the value and the range.
 inline const char* to_string(CalibrationError error) {
   switch (error) {
     case CalibrationError::kNone:
       return "ok";
-    case CalibrationError::kVehicleGeometry:
-      return "vehicle geometry (axle distances, tracks, CG height) must be positive";
     case CalibrationError::kVehicleMass:
-      return "vehicle mass and inertias must be positive";
+      return "vehicle mass implausible for a road vehicle";
+    case CalibrationError::kYawInertia:
+      return "yaw inertia implausible for a road vehicle";
+    case CalibrationError::kWheelbase:
+      return "wheelbase (cg_to_front_axle + cg_to_rear_axle) implausible for a road vehicle";
+    case CalibrationError::kTrackFront:
+      return "front track implausible for a road vehicle";
+    case CalibrationError::kTrackRear:
+      return "rear track implausible for a road vehicle";
+    case CalibrationError::kCgHeight:
+      return "CG height implausible for a road vehicle";
     case CalibrationError::kRollingRadius:
-      return "rolling radius must be positive";
+      return "rolling radius implausible for a road vehicle's wheel";
+    case CalibrationError::kWheelInertia:
+      return "wheel inertia implausible for a road vehicle's wheel";
     case CalibrationError::kSteeringRatio:
-      return "steering ratio must be positive";
+      return "steering ratio implausible for a road vehicle";
+    case CalibrationError::kRollingResistance:
+      return "rolling resistance coefficient implausible for a road tyre";
+    case CalibrationError::kDragArea:
+      return "drag area C_d A implausible for a road vehicle";
+    case CalibrationError::kAirDensity:
+      return "air density implausible on a road";
+    case CalibrationError::kCgPosition:
+      return "the CG must lie between the axles (cg_to_front_axle / wheelbase)";
+    case CalibrationError::kTrackRatio:
+      return "front and rear track out of proportion (track_front / track_rear)";
+    case CalibrationError::kWheelSize:
+      return "wheels too large for the wheelbase (2 rolling_radius / wheelbase)";
     case CalibrationError::kLowSpeedMode:
       return "low-speed mode: slip speed floor must be positive and enter threshold below exit threshold";
     case CalibrationError::kLoadTransfer:
@@ -333,9 +523,15 @@ inline const char* to_string(CalibrationError error) {
     case CalibrationError::kInputLimits:
       return "input limits must be positive and frozen_steps at least 1";
     case CalibrationError::kTimeStep:
-      return "nominal time step must be positive";
+      return "nominal time step must lie between the 10 ms input and the 20 ms output frame cycles";
+    case CalibrationError::kTimeStepClamped:
+      return "nominal time step must lie within the motion dt clamp [dt_min, dt_max]";
     case CalibrationError::kTyreNominalLoad:
-      return "tyre nominal load must lie within 1 kN to 15 kN (a road vehicle's tyre)";
+      return "tyre nominal load implausible for a road vehicle's tyre";
+    case CalibrationError::kSlipStiffnessScale:
+      return "tyre slip stiffness scale implausible for road tyres";
+    case CalibrationError::kCorneringStiffnessScale:
+      return "tyre cornering stiffness scale implausible for road tyres";
   }
   return "unknown calibration error";
 }

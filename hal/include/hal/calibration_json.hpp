@@ -31,7 +31,7 @@
 // key given twice, missing or wrong "format", unknown field, wrong type, missing "value"/"unit" or a unit
 // not accepted, value not finite (also after rounding to Scalar) or outside the field's range, unknown
 // enum or road name, a road listed twice, and last est::validate() (its message, mapped to the field or
-// section it concerns).
+// section it concerns, and for a value outside its plausible range that value and the range).
 
 #include <string>
 #include <string_view>
