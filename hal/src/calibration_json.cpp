@@ -3,6 +3,7 @@
 
 #include "hal/calibration_json.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -406,6 +407,49 @@ std::string element_path(const std::string& parent, std::size_t index) {
   return parent + "[" + std::to_string(index) + "]";
 }
 
+// The field and the reason of a message carry what the file said (keys, values, the JSON path, the
+// parser's last token), so each is cut to its first and last kMaxEchoed / 2 bytes: an unclosed nesting a
+// million deep would otherwise make a 3 MB path. The loader's own texts are all shorter than that. The
+// cut falls between UTF-8 characters.
+constexpr std::size_t kMaxEchoed = 400;
+
+bool is_utf8_continuation(char byte) { return (static_cast<unsigned char>(byte) & 0xC0u) == 0x80u; }
+
+std::string capped(const std::string& text) {
+  if (text.size() <= kMaxEchoed) {
+    return text;
+  }
+  std::size_t head = kMaxEchoed / 2;
+  std::size_t tail = text.size() - kMaxEchoed / 2;
+  while (head > 0u && is_utf8_continuation(text[head])) {
+    --head;
+  }
+  while (tail < text.size() && is_utf8_continuation(text[tail])) {
+    ++tail;
+  }
+  return text.substr(0, head) + " ... (" + std::to_string(tail - head) + " bytes left out) ... " +
+         text.substr(tail);
+}
+
+// Control characters as \u00XX: a string may carry a NUL ("\u0000"), which would end the message for
+// whatever reads it as a C string, and a newline or escape sequence would garble a log line.
+std::string printable(const std::string& text) {
+  std::string shown;
+  for (const char c : text) {
+    const unsigned byte = static_cast<unsigned char>(c);
+    if (byte < 0x20u || byte == 0x7Fu) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\u%04x", byte);
+      shown += escaped;
+    } else {
+      shown += c;
+    }
+  }
+  return shown;
+}
+
+std::string echoed(const std::string& text) { return printable(capped(text)); }
+
 // Keeps the first problem only: later checks run on a state that is already known to be wrong.
 class Diagnostics {
  public:
@@ -416,8 +460,8 @@ class Diagnostics {
       return;
     }
     failed_ = true;
-    error_.field = field;
-    error_.message = source_ + ": " + (field.empty() ? std::string() : field + ": ") + reason;
+    error_.field = echoed(field);
+    error_.message = source_ + ": " + (field.empty() ? std::string() : error_.field + ": ") + echoed(reason);
   }
   bool failed() const { return failed_; }
   const CalibrationLoadError& error() const { return error_; }
@@ -754,7 +798,27 @@ std::string without_exception_id(const char* what) {
   return text == nullptr ? std::string(what) : std::string(text + 2);
 }
 
+// nlohmann takes a NUL byte for the end of the input (as in a C string), so whatever follows one would be
+// ignored without a word. A JSON text has none (inside a string it is written \u0000).
+bool has_no_nul(std::string_view text, Diagnostics& diagnostics) {
+  const std::size_t at = text.find('\0');
+  if (at == std::string_view::npos) {
+    return true;
+  }
+  const std::string_view before = text.substr(0, at);
+  const std::size_t line_start = before.rfind('\n');
+  const std::size_t column = line_start == std::string_view::npos ? at + 1u : at - line_start;
+  const std::size_t line = 1u + static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n'));
+  diagnostics.fail("", "NUL byte at line " + std::to_string(line) + ", column " + std::to_string(column) +
+                           " (byte " + std::to_string(at) + " of " + std::to_string(text.size()) +
+                           "): a calibration file is JSON text, and a parser would ignore what follows it");
+  return false;
+}
+
 bool parse_json(std::string_view text, Json& root, Diagnostics& diagnostics) {
+  if (!has_no_nul(text, diagnostics)) {
+    return false;
+  }
   ParsePosition position;
   const Json::parser_callback_t follow = [&position](int, Json::parse_event_t event, Json& parsed) {
     return position.on_event(event, parsed);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include "calibration_compare.hpp"
@@ -33,6 +34,14 @@ std::string expect_refused(const std::string& text, const std::string& field) {
   return error.message;
 }
 
+// Refused; for a check of the message alone.
+CalibrationLoadError refusal(const std::string& text) {
+  Calibration<double> out;
+  CalibrationLoadError error;
+  EXPECT_FALSE(mu::hal::parse_calibration(text, kSource, out, error)) << text.substr(0, 200);
+  return error;
+}
+
 void expect_contains(const std::string& message, const std::string& part) {
   EXPECT_NE(message.find(part), std::string::npos) << "\"" << part << "\" not in: " << message;
 }
@@ -61,6 +70,66 @@ TEST(calibration, TruncatedFileIsASyntaxError) {
   expect_contains(expect_refused(R"({"format": "mu_ecu-calibration-1", "vehicle": {)", "vehicle"),
                   "syntax error");
   expect_contains(expect_refused("", ""), "syntax error");
+}
+
+// What the file puts into a message is cut to its first and last 200 bytes.
+TEST(calibration, EchoedTextIsCapped) {
+  // A million unclosed arrays: the path alone, "vehicle" and "[0]" a million times, would be 3 MB.
+  const CalibrationLoadError nested = refusal(with_format(R"("vehicle": )" + std::string(1000000, '[')));
+  EXPECT_LT(nested.message.size(), 600u) << nested.message.substr(0, 1000);
+  EXPECT_EQ(nested.message.rfind("bad.json: vehicle[0][0][0]", 0), 0u) << nested.message;
+  expect_contains(nested.message, "[0][ ... (2999607 bytes left out) ... 0][0]");
+  expect_contains(nested.message, "syntax error");
+  expect_contains(nested.message, "unexpected '}'");
+  EXPECT_EQ(nested.message.rfind("bad.json: " + nested.field + ": ", 0), 0u);
+
+  // A long unknown key, cut between its two-byte characters, not inside one.
+  std::string key;
+  for (int i = 0; i < 5000; ++i) {
+    key += "\xc3\xa9";  // e acute
+  }
+  const std::string message = refusal(with_format("\"" + key + "\": 1")).message;
+  expect_contains(message, ": unknown field");
+  EXPECT_LT(message.size(), 600u);
+  const std::size_t cut = message.find(" ... (");
+  ASSERT_NE(cut, std::string::npos) << message.substr(0, 1000);
+  const std::string head = message.substr(std::strlen("bad.json: "), cut - std::strlen("bad.json: "));
+  EXPECT_EQ(head.size() % 2u, 0u) << head;
+  EXPECT_EQ(head.substr(head.size() - 2u), "\xc3\xa9");
+  // Text up to the cap is shown whole.
+  const std::string short_key(400, 'k');
+  EXPECT_EQ(expect_refused(with_format("\"" + short_key + "\": 1"), short_key),
+            "bad.json: " + short_key + ": unknown field");
+}
+
+// nlohmann stops at a NUL byte as at the end of the input; the loader refuses the file instead of
+// ignoring what follows.
+TEST(calibration, NulByteIsRefused) {
+  const std::string valid = with_format(R"("vehicle": {"mass": {"value": 1500, "unit": "kg"}})");
+  const std::string after_end = valid + std::string(1, '\0') + R"({"vehicle": "ignored"})";
+  EXPECT_EQ(expect_refused(after_end, ""),
+            "bad.json: NUL byte at line 1, column 87 (byte 86 of 109): a calibration file is JSON text, "
+            "and a parser would ignore what follows it");
+  // Inside a string, on the second line.
+  const std::string in_string =
+      std::string("{\"format\": \"mu_ecu-calibration-1\",\n \"tyre\": {\"set\": \"mf") + '\0' + "87\"}}";
+  expect_contains(expect_refused(in_string, ""), "NUL byte at line 2, column 21 ");
+  // What comes before the NUL is a valid file.
+  Calibration<double> out;
+  CalibrationLoadError error;
+  EXPECT_TRUE(mu::hal::parse_calibration(valid, kSource, out, error)) << error.message;
+}
+
+// A string may carry a NUL or another control character as an escape; the message shows it escaped, so
+// a reader of the message as a C string gets all of it.
+TEST(calibration, ControlCharactersInStringsAreShownEscaped) {
+  const std::string set = expect_refused(with_format(R"("tyre": {"set": "mf\u000087"})"), "tyre.set");
+  EXPECT_EQ(set.find('\0'), std::string::npos);
+  EXPECT_EQ(set,
+            "bad.json: tyre.set: unknown value \"mf\\u000087\"; expected one of \"pacejka2006\", \"mf87\"");
+  const std::string key =
+      expect_refused(with_format(R"("vehicle": {"mass\u0000\n": 1})"), "vehicle.mass\\u0000\\u000a");
+  EXPECT_EQ(key, "bad.json: vehicle.mass\\u0000\\u000a: unknown field");
 }
 
 TEST(calibration, NumberTooLargeForJsonIsRefused) {

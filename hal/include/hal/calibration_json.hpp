@@ -27,11 +27,13 @@
 //   kg, kg m^2, m^2, kg/m^3, Hz, 1/s, 1/s^2: no alternative.
 //
 // Errors (CalibrationLoadError::field is the JSON path, "" for the whole file; message is
-// "<file>: <field>: <reason>"): file not readable, JSON syntax (with nlohmann's line and column), a
-// key given twice, missing or wrong "format", unknown field, wrong type, missing "value"/"unit" or a unit
-// not accepted, value not finite (also after rounding to Scalar) or outside the field's range, unknown
-// enum or road name, a road listed twice, and last est::validate() (its message, mapped to the field or
-// section it concerns, and for a value outside its plausible range that value and the range).
+// "<file>: <field>: <reason>"): file not readable, a NUL byte (the parser would stop there and ignore
+// the rest), JSON syntax (with nlohmann's line and column), a key given twice, missing or wrong "format",
+// unknown field, wrong type, missing "value"/"unit" or a unit not accepted, value not finite (also after
+// rounding to Scalar) or outside the field's range, unknown enum or road name, a road listed twice, and
+// last est::validate() (its message, mapped to the field or section it concerns, and for a value outside
+// its plausible range that value and the range). What a message echoes of the file is cut to its first
+// and last 200 bytes, and control characters in it are written \u00XX.
 
 #include <string>
 #include <string_view>
