@@ -389,6 +389,7 @@ CalibrationFinding<Scalar> check_proportions(const Calibration<Scalar>& c) {
   return first_out_of_range(checks);
 }
 
+// The first problem of `c`, with what a loader needs to describe it; validate() is its error alone.
 template <typename Scalar>
 CalibrationFinding<Scalar> diagnose(const Calibration<Scalar>& c) {
   using Finding = CalibrationFinding<Scalar>;
