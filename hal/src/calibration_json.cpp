@@ -3,6 +3,7 @@
 
 #include "hal/calibration_json.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -110,6 +111,25 @@ std::string number_text(long double value) {
 std::string range_text(const Range& range) {
   return (range.low_included ? "[" : "(") + number_text(range.low) + ", " + number_text(range.high) +
          (range.high_included ? "]" : ")");
+}
+
+// " <unit>" after a number, nothing for a unitless one.
+std::string unit_suffix(const std::string& unit) { return unit.empty() ? std::string() : " " + unit; }
+
+double json_number(double value) { return value; }
+
+// The shortest decimal that reads back to the same float, so a float file or message shows 0.1, not
+// 0.10000000149.
+double json_number(float value) {
+  char text[32];
+  for (int digits = 1; digits <= std::numeric_limits<float>::max_digits10; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, static_cast<double>(value));
+    const double candidate = std::strtod(text, nullptr);
+    if (static_cast<float>(candidate) == value) {
+      return candidate;
+    }
+  }
+  return static_cast<double>(value);  // NaN: written as null, which the reader refuses
 }
 
 // --------------------------------------------------------------------------------------- enumerations
@@ -306,43 +326,75 @@ void visit_calibration(Visitor& root, Cal& c) {
   root.section("timing", [&c](auto& s) { s.physical("nominal_dt", c.nominal_dt, kSecond, kPositive); });
 }
 
-// The file field (or section) that a validate() result concerns.
-const char* validation_field(est::CalibrationError error) {
+// The file field (or section) that a validate() result concerns, and the unit in which a range check's
+// value and range are shown ("" for a ratio or a unitless field).
+struct ValidationSubject {
+  const char* field;
+  const char* unit;
+};
+
+ValidationSubject validation_subject(est::CalibrationError error) {
   switch (error) {
     case est::CalibrationError::kNone:
-      return "";
-    case est::CalibrationError::kVehicleGeometry:
+      return {"", ""};
     case est::CalibrationError::kVehicleMass:
-      return "vehicle";
+      return {"vehicle.mass", kKilogram.name};
+    case est::CalibrationError::kYawInertia:
+      return {"vehicle.yaw_inertia", kKilogramSquareMetre.name};
+    case est::CalibrationError::kWheelbase:
+      return {"vehicle", kMetre.name};
+    case est::CalibrationError::kTrackFront:
+      return {"vehicle.track_front", kMetre.name};
+    case est::CalibrationError::kTrackRear:
+      return {"vehicle.track_rear", kMetre.name};
+    case est::CalibrationError::kCgHeight:
+      return {"vehicle.cg_height", kMetre.name};
     case est::CalibrationError::kRollingRadius:
-      return "vehicle.rolling_radius";
+      return {"vehicle.rolling_radius", kMetre.name};
+    case est::CalibrationError::kWheelInertia:
+      return {"vehicle.wheel_inertia", kKilogramSquareMetre.name};
     case est::CalibrationError::kSteeringRatio:
-      return "vehicle.steering_ratio";
+      return {"vehicle.steering_ratio", ""};
+    case est::CalibrationError::kRollingResistance:
+      return {"vehicle.rolling_resistance", ""};
+    case est::CalibrationError::kDragArea:
+      return {"vehicle.aero_drag_area", kSquareMetre.name};
+    case est::CalibrationError::kAirDensity:
+      return {"vehicle.air_density", kKilogramPerCubicMetre.name};
+    case est::CalibrationError::kCgPosition:
+    case est::CalibrationError::kTrackRatio:
+    case est::CalibrationError::kWheelSize:
+      return {"vehicle", ""};
     case est::CalibrationError::kLowSpeedMode:
       // The per-field ranges already require positive values; what is left is enter < exit.
-      return "vehicle.low_speed_enter_below";
+      return {"vehicle.low_speed_enter_below", ""};
     case est::CalibrationError::kLoadTransfer:
-      return "vehicle";
+      return {"vehicle", ""};
     case est::CalibrationError::kMotion:
-      return "motion";
+      return {"motion", ""};
     case est::CalibrationError::kTypicalRoads:
-      return "roads.typical";
+      return {"roads.typical", ""};
     case est::CalibrationError::kFilterNoise:
     case est::CalibrationError::kFilterBounds:
     case est::CalibrationError::kSigmaPoints:
-      return "filter";
+      return {"filter", ""};
     case est::CalibrationError::kInputLimits:
-      return "limits";
+      return {"limits", ""};
     case est::CalibrationError::kExcitation:
-      return "excitation";
+      return {"excitation", ""};
     case est::CalibrationError::kStatus:
-      return "status";
+      return {"status", ""};
     case est::CalibrationError::kTimeStep:
-      return "timing.nominal_dt";
+    case est::CalibrationError::kTimeStepClamped:
+      return {"timing.nominal_dt", kSecond.name};
     case est::CalibrationError::kTyreNominalLoad:
-      return "tyre.nominal_load";
+      return {"tyre.nominal_load", kNewton.name};
+    case est::CalibrationError::kSlipStiffnessScale:
+      return {"tyre.slip_stiffness_scale", ""};
+    case est::CalibrationError::kCorneringStiffnessScale:
+      return {"tyre.cornering_stiffness_scale", ""};
   }
-  return "";
+  return {"", ""};
 }
 
 // ------------------------------------------------------------------------------------------- reading
@@ -355,6 +407,49 @@ std::string element_path(const std::string& parent, std::size_t index) {
   return parent + "[" + std::to_string(index) + "]";
 }
 
+// The field and the reason of a message carry what the file said (keys, values, the JSON path, the
+// parser's last token), so each is cut to its first and last kMaxEchoed / 2 bytes: an unclosed nesting a
+// million deep would otherwise make a 3 MB path. The loader's own texts are all shorter than that. The
+// cut falls between UTF-8 characters.
+constexpr std::size_t kMaxEchoed = 400;
+
+bool is_utf8_continuation(char byte) { return (static_cast<unsigned char>(byte) & 0xC0u) == 0x80u; }
+
+std::string capped(const std::string& text) {
+  if (text.size() <= kMaxEchoed) {
+    return text;
+  }
+  std::size_t head = kMaxEchoed / 2;
+  std::size_t tail = text.size() - kMaxEchoed / 2;
+  while (head > 0u && is_utf8_continuation(text[head])) {
+    --head;
+  }
+  while (tail < text.size() && is_utf8_continuation(text[tail])) {
+    ++tail;
+  }
+  return text.substr(0, head) + " ... (" + std::to_string(tail - head) + " bytes left out) ... " +
+         text.substr(tail);
+}
+
+// Control characters as \u00XX: a string may carry a NUL ("\u0000"), which would end the message for
+// whatever reads it as a C string, and a newline or escape sequence would garble a log line.
+std::string printable(const std::string& text) {
+  std::string shown;
+  for (const char c : text) {
+    const unsigned byte = static_cast<unsigned char>(c);
+    if (byte < 0x20u || byte == 0x7Fu) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\u%04x", byte);
+      shown += escaped;
+    } else {
+      shown += c;
+    }
+  }
+  return shown;
+}
+
+std::string echoed(const std::string& text) { return printable(capped(text)); }
+
 // Keeps the first problem only: later checks run on a state that is already known to be wrong.
 class Diagnostics {
  public:
@@ -365,8 +460,8 @@ class Diagnostics {
       return;
     }
     failed_ = true;
-    error_.field = field;
-    error_.message = source_ + ": " + (field.empty() ? std::string() : field + ": ") + reason;
+    error_.field = echoed(field);
+    error_.message = source_ + ": " + (field.empty() ? std::string() : error_.field + ": ") + echoed(reason);
   }
   bool failed() const { return failed_; }
   const CalibrationLoadError& error() const { return error_; }
@@ -601,7 +696,6 @@ class SectionReader {
              const Range& range, Scalar& field) {
     const Scalar rounded = static_cast<Scalar>(value);
     const long double stored = static_cast<long double>(rounded);
-    const std::string unit_suffix = unit.empty() ? std::string() : " " + unit;
     // Only worth saying when rounding is what moved the value out of range (1e-50 is 0 in float).
     const std::string rounding = range.contains(value)
                                      ? " (" + number_text(stored) + " as " + scalar_name(rounded) + ")"
@@ -609,7 +703,7 @@ class SectionReader {
     if (!std::isfinite(rounded)) {
       fail(path, "value " + shown + " is not finite as " + scalar_name(rounded));
     } else if (!range.contains(stored)) {
-      fail(path, "value " + shown + rounding + " is outside " + range_text(range) + unit_suffix);
+      fail(path, "value " + shown + rounding + " is outside " + range_text(range) + unit_suffix(unit));
     } else {
       field = rounded;
     }
@@ -704,7 +798,27 @@ std::string without_exception_id(const char* what) {
   return text == nullptr ? std::string(what) : std::string(text + 2);
 }
 
+// nlohmann takes a NUL byte for the end of the input (as in a C string), so whatever follows one would be
+// ignored without a word. A JSON text has none (inside a string it is written \u0000).
+bool has_no_nul(std::string_view text, Diagnostics& diagnostics) {
+  const std::size_t at = text.find('\0');
+  if (at == std::string_view::npos) {
+    return true;
+  }
+  const std::string_view before = text.substr(0, at);
+  const std::size_t line_start = before.rfind('\n');
+  const std::size_t column = line_start == std::string_view::npos ? at + 1u : at - line_start;
+  const std::size_t line = 1u + static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n'));
+  diagnostics.fail("", "NUL byte at line " + std::to_string(line) + ", column " + std::to_string(column) +
+                           " (byte " + std::to_string(at) + " of " + std::to_string(text.size()) +
+                           "): a calibration file is JSON text, and a parser would ignore what follows it");
+  return false;
+}
+
 bool parse_json(std::string_view text, Json& root, Diagnostics& diagnostics) {
+  if (!has_no_nul(text, diagnostics)) {
+    return false;
+  }
   ParsePosition position;
   const Json::parser_callback_t follow = [&position](int, Json::parse_event_t event, Json& parsed) {
     return position.on_event(event, parsed);
@@ -738,10 +852,19 @@ void read_calibration(const Json& root, est::Calibration<Scalar>& calibration, D
 
 template <typename Scalar>
 void check_validity(const est::Calibration<Scalar>& calibration, Diagnostics& diagnostics) {
-  const est::CalibrationError error = est::validate(calibration);
-  if (error != est::CalibrationError::kNone) {
-    diagnostics.fail(validation_field(error), est::to_string(error));
+  const est::CalibrationFinding<Scalar> finding = est::diagnose(calibration);
+  if (finding.error == est::CalibrationError::kNone) {
+    return;
   }
+  const ValidationSubject subject = validation_subject(finding.error);
+  std::string reason = est::to_string(finding.error);
+  if (finding.ranged) {
+    const std::string unit = unit_suffix(subject.unit);
+    const Range range{json_number(finding.range.low), true, json_number(finding.range.high), true};
+    reason +=
+        ": " + number_text(json_number(finding.value)) + unit + " is outside " + range_text(range) + unit;
+  }
+  diagnostics.fail(subject.field, reason);
 }
 
 bool read_file(const std::string& path, std::string& text) {
@@ -758,21 +881,6 @@ bool read_file(const std::string& path, std::string& text) {
 }
 
 // ------------------------------------------------------------------------------------------- writing
-
-double json_number(double value) { return value; }
-
-// The shortest decimal that reads back to the same float, so a float file shows 0.1, not 0.10000000149.
-double json_number(float value) {
-  char text[32];
-  for (int digits = 1; digits <= std::numeric_limits<float>::max_digits10; ++digits) {
-    std::snprintf(text, sizeof text, "%.*g", digits, static_cast<double>(value));
-    const double candidate = std::strtod(text, nullptr);
-    if (static_cast<float>(candidate) == value) {
-      return candidate;
-    }
-  }
-  return static_cast<double>(value);  // NaN: written as null, which the reader refuses
-}
 
 template <typename Scalar>
 class SectionWriter {

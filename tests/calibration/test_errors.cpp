@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include "calibration_compare.hpp"
@@ -33,6 +34,14 @@ std::string expect_refused(const std::string& text, const std::string& field) {
   return error.message;
 }
 
+// Refused; for a check of the message alone.
+CalibrationLoadError refusal(const std::string& text) {
+  Calibration<double> out;
+  CalibrationLoadError error;
+  EXPECT_FALSE(mu::hal::parse_calibration(text, kSource, out, error)) << text.substr(0, 200);
+  return error;
+}
+
 void expect_contains(const std::string& message, const std::string& part) {
   EXPECT_NE(message.find(part), std::string::npos) << "\"" << part << "\" not in: " << message;
 }
@@ -61,6 +70,66 @@ TEST(calibration, TruncatedFileIsASyntaxError) {
   expect_contains(expect_refused(R"({"format": "mu_ecu-calibration-1", "vehicle": {)", "vehicle"),
                   "syntax error");
   expect_contains(expect_refused("", ""), "syntax error");
+}
+
+// What the file puts into a message is cut to its first and last 200 bytes.
+TEST(calibration, EchoedTextIsCapped) {
+  // A million unclosed arrays: the path alone, "vehicle" and "[0]" a million times, would be 3 MB.
+  const CalibrationLoadError nested = refusal(with_format(R"("vehicle": )" + std::string(1000000, '[')));
+  EXPECT_LT(nested.message.size(), 600u) << nested.message.substr(0, 1000);
+  EXPECT_EQ(nested.message.rfind("bad.json: vehicle[0][0][0]", 0), 0u) << nested.message;
+  expect_contains(nested.message, "[0][ ... (2999607 bytes left out) ... 0][0]");
+  expect_contains(nested.message, "syntax error");
+  expect_contains(nested.message, "unexpected '}'");
+  EXPECT_EQ(nested.message.rfind("bad.json: " + nested.field + ": ", 0), 0u);
+
+  // A long unknown key, cut between its two-byte characters, not inside one.
+  std::string key;
+  for (int i = 0; i < 5000; ++i) {
+    key += "\xc3\xa9";  // e acute
+  }
+  const std::string message = refusal(with_format("\"" + key + "\": 1")).message;
+  expect_contains(message, ": unknown field");
+  EXPECT_LT(message.size(), 600u);
+  const std::size_t cut = message.find(" ... (");
+  ASSERT_NE(cut, std::string::npos) << message.substr(0, 1000);
+  const std::string head = message.substr(std::strlen("bad.json: "), cut - std::strlen("bad.json: "));
+  EXPECT_EQ(head.size() % 2u, 0u) << head;
+  EXPECT_EQ(head.substr(head.size() - 2u), "\xc3\xa9");
+  // Text up to the cap is shown whole.
+  const std::string short_key(400, 'k');
+  EXPECT_EQ(expect_refused(with_format("\"" + short_key + "\": 1"), short_key),
+            "bad.json: " + short_key + ": unknown field");
+}
+
+// nlohmann stops at a NUL byte as at the end of the input; the loader refuses the file instead of
+// ignoring what follows.
+TEST(calibration, NulByteIsRefused) {
+  const std::string valid = with_format(R"("vehicle": {"mass": {"value": 1500, "unit": "kg"}})");
+  const std::string after_end = valid + std::string(1, '\0') + R"({"vehicle": "ignored"})";
+  EXPECT_EQ(expect_refused(after_end, ""),
+            "bad.json: NUL byte at line 1, column 87 (byte 86 of 109): a calibration file is JSON text, "
+            "and a parser would ignore what follows it");
+  // Inside a string, on the second line.
+  const std::string in_string =
+      std::string("{\"format\": \"mu_ecu-calibration-1\",\n \"tyre\": {\"set\": \"mf") + '\0' + "87\"}}";
+  expect_contains(expect_refused(in_string, ""), "NUL byte at line 2, column 21 ");
+  // What comes before the NUL is a valid file.
+  Calibration<double> out;
+  CalibrationLoadError error;
+  EXPECT_TRUE(mu::hal::parse_calibration(valid, kSource, out, error)) << error.message;
+}
+
+// A string may carry a NUL or another control character as an escape; the message shows it escaped, so
+// a reader of the message as a C string gets all of it.
+TEST(calibration, ControlCharactersInStringsAreShownEscaped) {
+  const std::string set = expect_refused(with_format(R"("tyre": {"set": "mf\u000087"})"), "tyre.set");
+  EXPECT_EQ(set.find('\0'), std::string::npos);
+  EXPECT_EQ(set,
+            "bad.json: tyre.set: unknown value \"mf\\u000087\"; expected one of \"pacejka2006\", \"mf87\"");
+  const std::string key =
+      expect_refused(with_format(R"("vehicle": {"mass\u0000\n": 1})"), "vehicle.mass\\u0000\\u000a");
+  EXPECT_EQ(key, "bad.json: vehicle.mass\\u0000\\u000a: unknown field");
 }
 
 TEST(calibration, NumberTooLargeForJsonIsRefused) {
@@ -242,6 +311,57 @@ TEST(calibration, ValidateErrorsSurfaceWithAField) {
     SCOPED_TRACE(c.members);
     expect_contains(expect_refused(with_format(c.members), c.field), mu::est::to_string(c.error));
   }
+}
+
+// The message names the field, what is implausible, the value and the range, in the field's unit.
+TEST(calibration, LoaderNamesTheImplausibleValueAndItsRange) {
+  struct Message {
+    const char* members;
+    const char* field;
+    const char* message;
+  };
+  const Message messages[] = {
+      {R"("vehicle": {"cg_height": {"value": 540, "unit": "m"}})", "vehicle.cg_height",
+       "bad.json: vehicle.cg_height: CG height implausible for a road vehicle: 540 m is outside [0.2, 1.5] "
+       "m"},
+      {R"("vehicle": {"mass": {"value": 1000000, "unit": "kg"}})", "vehicle.mass",
+       "bad.json: vehicle.mass: vehicle mass implausible for a road vehicle: 1000000 kg is outside "
+       "[300, 5000] kg"},
+      {R"("vehicle": {"rolling_radius": {"value": 1e-6, "unit": "mm"}})", "vehicle.rolling_radius",
+       "bad.json: vehicle.rolling_radius: rolling radius implausible for a road vehicle's wheel: 1e-09 m is "
+       "outside [0.15, 0.6] m"},
+      {R"("vehicle": {"cg_to_front_axle": {"value": 1, "unit": "mm"},)"
+       R"( "cg_to_rear_axle": {"value": 1, "unit": "mm"}})",
+       "vehicle",
+       "bad.json: vehicle: wheelbase (cg_to_front_axle + cg_to_rear_axle) implausible for a road vehicle: "
+       "0.002 m is outside [1.5, 4.5] m"},
+      {R"("timing": {"nominal_dt": {"value": 1, "unit": "s"}})", "timing.nominal_dt",
+       "bad.json: timing.nominal_dt: nominal time step must lie between the 10 ms input and the 20 ms "
+       "output frame cycles: 1 s is outside [0.01, 0.02] s"},
+      {R"("tyre": {"slip_stiffness_scale": 17.8})", "tyre.slip_stiffness_scale",
+       "bad.json: tyre.slip_stiffness_scale: tyre slip stiffness scale implausible for road tyres: 17.8 is "
+       "outside [0.5, 2]"},
+      {R"("tyre": {"cornering_stiffness_scale": 0.1})", "tyre.cornering_stiffness_scale",
+       "bad.json: tyre.cornering_stiffness_scale: tyre cornering stiffness scale implausible for road "
+       "tyres: 0.1 is outside [0.5, 2]"},
+      {R"("vehicle": {"cg_to_front_axle": {"value": 0.25, "unit": "m"},)"
+       R"( "cg_to_rear_axle": {"value": 2.25, "unit": "m"}})",
+       "vehicle",
+       "bad.json: vehicle: the CG must lie between the axles (cg_to_front_axle / wheelbase): 0.1 is "
+       "outside [0.2, 0.8]"},
+      {R"("motion": {"dt_max": {"value": 5, "unit": "ms"}})", "timing.nominal_dt",
+       "bad.json: timing.nominal_dt: nominal time step must lie within the motion dt clamp [dt_min, dt_max]: "
+       "0.01 s is outside [0.001, 0.005] s"},
+  };
+  for (const Message& m : messages) {
+    SCOPED_TRACE(m.members);
+    EXPECT_EQ(expect_refused(with_format(m.members), m.field), m.message);
+  }
+  // A float calibration shows its bounds as written, not as their nearest floats (0.200000003).
+  expect_contains(
+      expect_refused<float>(with_format(R"("vehicle": {"cg_height": {"value": 540, "unit": "m"}})"),
+                            "vehicle.cg_height"),
+      "540 m is outside [0.2, 1.5] m");
 }
 
 TEST(calibration, LoadNamesAFileThatCannotBeRead) {
