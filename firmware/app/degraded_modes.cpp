@@ -16,8 +16,17 @@ bool status_denies_excitation(est::EstimatorStatus status) {
 
 PublishedEstimate published_without_estimate(NoEstimateReason reason) {
   PublishedEstimate published;
-  published.status = reason == NoEstimateReason::kCalibrationRejected ? est::EstimatorStatus::kFault
-                                                                      : est::EstimatorStatus::kInit;
+  switch (reason) {
+    case NoEstimateReason::kCalibrationRejected:
+      published.status = est::EstimatorStatus::kFault;
+      break;
+    case NoEstimateReason::kWaitingForInputs:
+      published.status = est::EstimatorStatus::kInit;
+      break;
+    case NoEstimateReason::kRequiredFrameNeverReceived:
+      published.status = est::EstimatorStatus::kDegraded;
+      break;
+  }
   return published;
 }
 

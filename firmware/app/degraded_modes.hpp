@@ -37,6 +37,11 @@ struct PublishedEstimate {
 enum class NoEstimateReason : std::uint8_t {
   kCalibrationRejected,  // validate() refused the calibration: the estimator never runs
   kWaitingForInputs,     // start-up: a required frame is still inside its first-reception window
+  // A required frame missed its first-reception window and has never come: a wiring or gateway fault,
+  // not a dropout. The remaining wheel pair would let the estimator run (a wheel frame that times out
+  // later does), but with half the wheels absent from the start there is nothing to cross-check them
+  // against, so nothing is learned (README "Degraded modes", row 3).
+  kRequiredFrameNeverReceived,
 };
 
 PublishedEstimate published_without_estimate(NoEstimateReason reason);

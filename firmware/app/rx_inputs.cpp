@@ -107,12 +107,11 @@ InputSnapshot RxInputs::snapshot() const {
 }
 
 bool RxInputs::waiting_for_required() const {
-  for (std::size_t i = 0; i < kInputFrameCount; ++i) {
-    if (is_required(static_cast<InputFrame>(i)) && monitors_[i].waiting_first()) {
-      return true;
-    }
-  }
-  return false;
+  return any_required([](const RxMonitor& monitor) { return monitor.waiting_first(); });
+}
+
+bool RxInputs::required_never_received() const {
+  return any_required([](const RxMonitor& monitor) { return monitor.never_received(); });
 }
 
 }  // namespace mu::fw

@@ -55,6 +55,8 @@ class RxInputs {
 
   // A required frame has not been received yet and its first-reception window is still open.
   bool waiting_for_required() const;
+  // A required frame missed its first-reception window and has not been received since.
+  bool required_never_received() const;
 
   const RxMonitor& monitor(InputFrame frame) const { return monitors_[index_of(frame)]; }
   RxCode take_reported_code(InputFrame frame) { return monitors_[index_of(frame)].take_reported_code(); }
@@ -62,6 +64,16 @@ class RxInputs {
   std::uint32_t error_frames() const { return error_frames_; }
 
  private:
+  template <typename Predicate>
+  bool any_required(Predicate predicate) const {
+    for (std::size_t i = 0; i < kInputFrameCount; ++i) {
+      if (is_required(static_cast<InputFrame>(i)) && predicate(monitors_[i])) {
+        return true;
+      }
+    }
+    return false;
+  }
+
   template <typename Message, typename Content>
   void take(InputFrame frame, Content& content, const hal::CanFrame& can_frame, std::int64_t now_us);
 

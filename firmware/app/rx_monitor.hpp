@@ -54,6 +54,8 @@ class RxMonitor {
   bool has_data() const { return received_ && !timed_out_; }
   // Never received, and the first-reception window is still open.
   bool waiting_first() const { return !received_ && !timed_out_; }
+  // Never received, and the first-reception window has closed.
+  bool never_received() const { return !received_ && timed_out_; }
 
   // The most severe code since the previous call, the current one included: an event shorter than the
   // 100 ms diagnostics cycle (one frame with a bad CRC between good ones) still reaches MUE_Diagnostics.

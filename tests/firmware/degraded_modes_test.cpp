@@ -42,6 +42,13 @@ TEST(DegradedModes, WaitingForTheFirstFramesIsInit) {
   EXPECT_FALSE(p.excitation_available);
 }
 
+TEST(DegradedModes, RequiredFrameNeverReceivedIsDegradedWithNothingAvailable) {
+  const PublishedEstimate p = published_without_estimate(NoEstimateReason::kRequiredFrameNeverReceived);
+  EXPECT_EQ(p.status, EstimatorStatus::kDegraded);
+  EXPECT_FALSE(p.estimate_available);
+  EXPECT_FALSE(p.excitation_available);
+}
+
 TEST(DegradedModes, InitAndNotExcitedNeverCarryAnEstimate) {
   for (EstimatorStatus status : {EstimatorStatus::kInit, EstimatorStatus::kNotExcited}) {
     const PublishedEstimate p = published_from(estimate_with(status, true));

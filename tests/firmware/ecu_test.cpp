@@ -65,7 +65,9 @@ class EcuHarness {
     const std::int64_t t_ms = now_ms();
     if (inputs_on && t_ms % 10 == 5) {
       for (const hal::CanFrame& frame : stream.frames(with_noise(signals, dither))) {
-        port.push(frame);
+        if (frame.id != withheld_id) {
+          port.push(frame);
+        }
       }
     }
     ecu->tick();
@@ -122,6 +124,7 @@ class EcuHarness {
   VehicleSignals signals;
   Dither dither;
   bool inputs_on = true;
+  std::uint32_t withheld_id = 0;  // an input frame that never goes on the bus (0: none)
 };
 
 std::uint8_t status_of(const can::MUE_RoadFriction::Raw& raw) { return raw.MUE_Status; }
@@ -218,6 +221,27 @@ TEST(EcuStartup, RequiredFramesMissingAfter200MsIsDegradedWithTimeoutCodes) {
   EXPECT_EQ(diag.MUE_Rx_PT, 1u);
   EXPECT_EQ(diag.MUE_Rx_INS, 1u);
   EXPECT_EQ(h.ecu->diagnostics().rx[0].counters.timeouts, 1u);
+}
+
+// Row 3 for one frame: the front wheel pair alone would let the estimator run, but a frame absent from
+// the start is a configuration fault, not a dropout (a log without 0x0B1 used to reach Valid).
+TEST(EcuStartup, OneRequiredFrameNeverReceivedIsDegradedUntilItComes) {
+  EcuHarness h;
+  h.withheld_id = can::ESC_WheelSpeeds_R::kFrameId;
+  h.run_ms(1000);
+  const can::MUE_RoadFriction::Raw road = h.last_road();
+  EXPECT_EQ(status_of(road), kDegraded);
+  EXPECT_EQ(road.MUE_MuPeak, kMuSna);
+  EXPECT_EQ(h.ecu->diagnostics().estimator_steps, 0u);
+  const can::MUE_Diagnostics::Raw diag = h.next_diag();
+  EXPECT_EQ(diag.MUE_Rx_WhlR, 1u);
+  EXPECT_EQ(diag.MUE_Rx_WhlF, 0u);
+  EXPECT_EQ(diag.MUE_Rx_VDY, 0u);
+
+  h.withheld_id = 0;
+  h.run_ms(200);
+  EXPECT_NE(status_of(h.last_road()), kDegraded);
+  EXPECT_GT(h.ecu->diagnostics().estimator_steps, 0u);
 }
 
 TEST(EcuStartup, RejectedCalibrationIsFaultWhileAllFramesAreStillSent) {
