@@ -116,10 +116,10 @@ void Ecu::run_estimator(std::int64_t now_us) {
     refresh_diagnostics();
     return;
   }
-  if (rx_.waiting_for_required() || rx_.required_never_received()) {
-    published_ = published_without_estimate(rx_.waiting_for_required()
-                                                ? NoEstimateReason::kWaitingForInputs
-                                                : NoEstimateReason::kRequiredFrameNeverReceived);
+  const bool waiting = rx_.waiting_for_required();
+  if (waiting || rx_.required_never_received()) {
+    published_ = published_without_estimate(waiting ? NoEstimateReason::kWaitingForInputs
+                                                    : NoEstimateReason::kRequiredFrameNeverReceived);
     refresh_diagnostics();
     return;
   }
