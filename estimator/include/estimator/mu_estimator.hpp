@@ -12,7 +12,9 @@
 //              is missing or implausible this step; the last estimate is held, nothing is learned.
 //   Init       no step with all required inputs since power-up.
 //   NotExcited no coefficient has been excited since power-up or the last reset: no estimate.
-//   Converging an estimate exists but its 5..95 % band is wider than valid_max_band_width, or it has
+//   Converging an estimate exists but its 5..95 % band (the filter's, widened to the typical road
+//              shapes that explain the same forces: shape_ambiguity.hpp) is wider than
+//              valid_max_band_width, or it has
 //              been excited for less than min_informed_time in total, or the recent innovations are
 //              inconsistent with the model (mean NIS per dof above max_mean_nis), or a filter state (a
 //              coefficient or a velocity error) sits on its box, or the estimate has not settled: it
@@ -31,6 +33,7 @@
 #include "estimator/normalisation.hpp"
 #include "estimator/profile.hpp"
 #include "estimator/scalar_math.hpp"
+#include "estimator/shape_ambiguity.hpp"
 #include "estimator/tyre_model.hpp"
 #include "estimator/vehicle_model.hpp"
 #include "estimator/wheel_kinematics.hpp"
@@ -90,12 +93,14 @@ class MuEstimator {
         motion_(calibration.vehicle, calibration.motion, rear_axle_cornering_stiffness(calibration, tyre_)),
         kinematics_(calibration.vehicle),
         friction_(calibration),
-        adjacent_(roads_, calibration.adjacent_road_margin) {}
+        adjacent_(roads_, calibration.adjacent_road_margin),
+        cornering_weight_(cornering_weight(tyre_, calibration.tyre_nominal_load)) {}
 
   // Forget everything learned about the road (user-triggered re-learn, or after a fault).
   void reset() {
     static_cast<void>(friction_.reset());  // validate(calibration) guarantees a usable prior
     adjacent_.reset();
+    shape_point_ = {};
     has_average_ = false;
     settled_ = false;
   }
@@ -136,6 +141,9 @@ class MuEstimator {
           friction_measurement(in, steer, dt, slips, loads, yaw_accel);
       learned = friction_.step(measurement, dt);
       output_.excitation = excitation(measurement);
+      if (learned.updated) {
+        shape_point_ = informing_point(measurement, slips);
+      }
       output_.nis = learned.nis;
       note_consistency(learned, dt);
     } else {
@@ -220,6 +228,16 @@ class MuEstimator {
     const Scalar fz = loads.normal_force[kRearLeft];
     const Scalar slope = tyre.forces_with_slopes(Scalar(0), Scalar(0), fz).fy.d_alpha;
     return math::max(Scalar(2) * slope, kMinCorneringStiffness<Scalar>);
+  }
+
+  // Kiencke's lateral weighting k_S for the shape comparison: the tyre's cornering stiffness over its
+  // slip stiffness, so that a Burckhardt curve over the weighted resultant slip rises from zero slip
+  // in both directions as this tyre does (the isotropic curve alone would give the tyre a cornering
+  // stiffness equal to its slip stiffness, about twice a passenger tyre's).
+  static Scalar cornering_weight(const SelectedTyre<Scalar>& tyre, Scalar nominal_load) {
+    const TyreForces<SlipJet<Scalar>> slopes = tyre.forces_with_slopes(Scalar(0), Scalar(0), nominal_load);
+    const Scalar slip_stiffness = math::abs(slopes.fx.d_kappa);
+    return slip_stiffness > Scalar(0) ? math::abs(slopes.fy.d_alpha) / slip_stiffness : Scalar(1);
   }
 
   // A floor for the rear axle cornering stiffness [N/rad] (ice, few hundred N/deg), so the steady
@@ -358,6 +376,31 @@ class MuEstimator {
 
   static bool any(const PerWheel<bool>& flags) { return flags[0] || flags[1] || flags[2] || flags[3]; }
 
+  // Where the tyres are used most this step: the model's utilisation |Fbar| / Fz of the most used
+  // wheel and its weighted Kiencke resultant slip (shape_ambiguity.hpp).
+  struct OperatingPoint {
+    Scalar utilisation = Scalar(0);
+    Scalar resultant_slip = Scalar(0);
+  };
+  OperatingPoint informing_point(const FrictionMeasurement<Scalar>& m,
+                                 const WheelSlips<Scalar>& slips) const {
+    OperatingPoint point;
+    for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
+      const TyreForces<Scalar>& f = m.normalised_force[wheel];
+      const Scalar load = m.normal_force[wheel];
+      if (!m.slips_usable[wheel] || !(load > Scalar(0))) {
+        continue;
+      }
+      const Scalar utilisation = math::sqrt(f.fx * f.fx + f.fy * f.fy) / load;
+      if (utilisation > point.utilisation) {
+        const KienckeSlip<Scalar> weighted{slips.kiencke_long[wheel],
+                                           cornering_weight_ * slips.kiencke_lat[wheel]};
+        point = {utilisation, resultant_slip(weighted)};
+      }
+    }
+    return point;
+  }
+
   static EstimateSource source(const FrictionStepResult<Scalar>& learned) {
     if (!learned.updated) {
       return EstimateSource::kPriorOrHeld;
@@ -417,8 +460,12 @@ class MuEstimator {
       return;
     }
     output_.mu_peak = fused.mu_peak;
-    output_.mu_lower = fused.mu_lower;
-    output_.mu_upper = fused.mu_upper;
+    const ShapeRatioRange<Scalar> shapes =
+        shape_ratio_range(roads_, shape_point_.utilisation, shape_point_.resultant_slip, fused.mu_peak);
+    output_.mu_lower = fused.mu_lower * shapes.low;
+    // No road beyond the coefficients' box: a shape that needs one does not widen the bound past it.
+    output_.mu_upper =
+        math::min(fused.mu_upper * shapes.high, math::max(fused.mu_upper, calibration_.filter.state_max));
     output_.mu_x_opt = fused.mu_x_opt;
     output_.mu_y_opt = fused.mu_y_opt;
     output_.road_class = can_road_class(roads_[roads_.nearest(fused.mu_peak)].road.id);
@@ -469,6 +516,8 @@ class MuEstimator {
   WheelKinematics<Scalar> kinematics_;
   Filter friction_;
   AdjacentRoadSelector<Scalar> adjacent_;
+  Scalar cornering_weight_;
+  OperatingPoint shape_point_{};  // of the last update: where the current information comes from
   FilteredDerivative yaw_accel_{};
   PerWheel<FilteredDerivative> wheel_accel_{};
   EstimatorOutput<Scalar> output_{};

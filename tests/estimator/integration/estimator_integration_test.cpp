@@ -72,14 +72,17 @@ TYPED_TEST(EstimatorTest, EqualSlipStraightBrakingIsNotIdentifiedAndItsBoundsHol
 // at its own slip, which separates mu from the common slip offset. Identified: Valid within 3 s, near
 // the truth, bounds holding it.
 constexpr double kFrontBiasedRearShare = 0.6;
-// 3 % front slip, still far below the peak. At 2 % the band's floor (set by what the data leave of the
-// common slip offset's uncertainty) sits right at valid_max_band_width, so a test there would decide
-// on the last digit of the band.
-constexpr double kIdentifyingSlip = -0.03;
+// 6 % front slip, half the tyre's peak slip: there the typical roads' Burckhardt shapes that could
+// describe a road of this peak give the same mu to within the band (shape_ambiguity.hpp). At 3 % they
+// do not (see WeakUnequalSlipBrakingLeavesTheCurveShapeOpen); above 6 % the lateral coefficients are
+// excited as well and the source becomes combined.
+constexpr double kIdentifyingSlip = -0.06;
+constexpr double kWeakSlip = -0.03;
 
 template <typename Scalar>
-void drive_identifying_braking(SyntheticDrive& drive, MuEstimator<Scalar>& estimator, int steps) {
-  const DriveCommand braking{kIdentifyingSlip, 0.0, kFrontBiasedRearShare};
+void drive_identifying_braking(SyntheticDrive& drive, MuEstimator<Scalar>& estimator, int steps,
+                               double slip = kIdentifyingSlip) {
+  const DriveCommand braking{slip, 0.0, kFrontBiasedRearShare};
   for (int step = 0; step < steps; ++step) {
     estimator.step(drive.step<Scalar>(braking));
   }
@@ -101,6 +104,29 @@ TYPED_TEST(EstimatorTest, UnequalSlipBrakingWithWheelTorquesIsIdentified) {
   EXPECT_EQ(out.source, EstimateSource::kLongitudinal);
   EXPECT_NEAR(double(out.mu_peak), kMuTrue, 0.02);
   EXPECT_LE(double(out.mu_lower), kMuTrue);
+  EXPECT_GE(double(out.mu_upper), kMuTrue);
+}
+
+// The same braking at 3 % slip: the filter pins mu as before, but a wet-asphalt road with its own
+// Burckhardt curve and a peak 0.1 lower would give the same forces at these slips. The data cannot tell
+// the shapes apart, so the bounds hold both and the estimate stays Converging.
+TYPED_TEST(EstimatorTest, WeakUnequalSlipBrakingLeavesTheCurveShapeOpen) {
+  using Scalar = TypeParam;
+  SyntheticDrive drive(default_calibration<double>(), kMuTrue, kHighwaySpeed);
+  drive.report_wheel_torques(true);
+  const Calibration<Scalar> calibration = default_calibration<Scalar>();
+  MuEstimator<Scalar> estimator(calibration);
+  for (int step = 0; step < 100; ++step) {
+    estimator.step(drive.step<Scalar>(DriveCommand{}));
+  }
+  drive_identifying_braking(drive, estimator, 300, kWeakSlip);
+  const EstimatorOutput<Scalar>& out = estimator.output();
+  std::printf("front-biased braking at 3 %% slip: mu %.4f [%.4f, %.4f] (truth %.2f)\n", double(out.mu_peak),
+              double(out.mu_lower), double(out.mu_upper), kMuTrue);
+  EXPECT_EQ(out.status, EstimatorStatus::kConverging);
+  EXPECT_NEAR(double(out.mu_peak), kMuTrue, 0.02);
+  EXPECT_GT(double(out.mu_upper - out.mu_lower), double(calibration.status.valid_max_band_width));
+  EXPECT_LE(double(out.mu_lower), kMuTrue - 0.1);
   EXPECT_GE(double(out.mu_upper), kMuTrue);
 }
 
