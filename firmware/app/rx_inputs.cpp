@@ -1,6 +1,7 @@
 #include "app/rx_inputs.hpp"
 
 #include "app/saturating.hpp"
+#include "estimator/input_guard.hpp"
 
 namespace mu::fw {
 namespace {
@@ -104,6 +105,31 @@ InputSnapshot RxInputs::snapshot() const {
   }
   s.ins_lat_velocity = gated(ins_.lat_velocity, monitor(InputFrame::kInsVelocity).has_data());
   return s;
+}
+
+void RxInputs::note_implausible(std::uint16_t input_faults) {
+  using est::InputFault;
+  struct Carrier {
+    InputFault fault;
+    InputFrame frame;
+  };
+  static constexpr std::array<Carrier, 10> kCarriers = {{
+      {InputFault::kWheelSpeedFL, InputFrame::kWheelsFront},
+      {InputFault::kWheelSpeedFR, InputFrame::kWheelsFront},
+      {InputFault::kWheelSpeedRL, InputFrame::kWheelsRear},
+      {InputFault::kWheelSpeedRR, InputFrame::kWheelsRear},
+      {InputFault::kLongAccel, InputFrame::kVehicleDynamics},
+      {InputFault::kLatAccel, InputFrame::kVehicleDynamics},
+      {InputFault::kYawRate, InputFrame::kVehicleDynamics},
+      {InputFault::kSteering, InputFrame::kSteering},
+      {InputFault::kWheelTorque, InputFrame::kWheelTorques},
+      {InputFault::kInsVelocity, InputFrame::kInsVelocity},
+  }};
+  for (const Carrier& carrier : kCarriers) {
+    if ((input_faults & static_cast<std::uint16_t>(carrier.fault)) != 0u) {
+      monitors_[index_of(carrier.frame)].note_implausible();
+    }
+  }
 }
 
 bool RxInputs::waiting_for_required() const {

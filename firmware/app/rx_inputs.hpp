@@ -58,6 +58,10 @@ class RxInputs {
   // A required frame missed its first-reception window and has not been received since.
   bool required_never_received() const;
 
+  // The estimator's input guard found these signals implausible (est::InputFault bits): their frames'
+  // content is reported invalid (MUE_Rx_* = 3), as the content check's own findings are.
+  void note_implausible(std::uint16_t input_faults);
+
   const RxMonitor& monitor(InputFrame frame) const { return monitors_[index_of(frame)]; }
   RxCode take_reported_code(InputFrame frame) { return monitors_[index_of(frame)].take_reported_code(); }
   std::uint32_t ignored_frames() const { return ignored_frames_; }

@@ -17,6 +17,11 @@ bool RxMonitor::check_frame(const std::uint8_t* payload, std::size_t length, std
     latch();
     return false;
   }
+  if (resynchronising_) {
+    // Synchronised on this frame; its successor shows whether the sender is alive.
+    resynchronising_ = false;
+    return false;
+  }
   saturating_increment(counters_.accepted);
   saturating_add(counters_.lost, receiver_.lost_frames() - lost_before);
   received_ = true;
@@ -35,6 +40,14 @@ void RxMonitor::note_content(bool usable) {
   latch();
 }
 
+void RxMonitor::note_implausible() {
+  if (content_ok_) {
+    saturating_increment(counters_.invalid_content);
+  }
+  content_ok_ = false;
+  latch();
+}
+
 void RxMonitor::update(std::int64_t now_us) {
   if (!timed_out_) {
     const bool expired =
@@ -44,6 +57,7 @@ void RxMonitor::update(std::int64_t now_us) {
       saturating_increment(counters_.timeouts);
       // The sender's counter has moved on arbitrarily: the first frame after the gap re-synchronises.
       receiver_.reset();
+      resynchronising_ = received_;
     }
   }
   latch();

@@ -4,8 +4,11 @@
 // first-reception timeout 200 ms after start), and the frame-level code that MUE_Rx_* reports.
 //
 // Only accepted frames refresh the deadline: a stream of frames with a bad CRC or a stale counter times
-// out like silence does. The content of an accepted frame (SNA, qualifiers, range) is judged by the caller,
-// which knows the frame's signals, and reported back with note_content().
+// out like silence does. After a timeout the sender must prove it is alive again before its data are
+// used (AUTOSAR E2E state machine, MinOkStateInit): the first frame only re-synchronises the counter,
+// the next one in sequence is accepted. A sender stuck on one frame therefore stays timed out instead of
+// being accepted again after every timeout. The content of an accepted frame (SNA, qualifiers, range) is
+// judged by the caller, which knows the frame's signals, and reported back with note_content().
 
 #include <cstddef>
 #include <cstdint>
@@ -45,6 +48,10 @@ class RxMonitor {
 
   // Whether every signal the ECU uses from the accepted frame is usable.
   void note_content(bool usable);
+  // A signal of the accepted frame that passed the content check was found implausible by the
+  // estimator's input guard (out of its range, a jump, frozen): the frame's content is reported invalid
+  // until the next accepted frame. Counted once per frame.
+  void note_implausible();
 
   // Deadline monitoring; call after every drain of the receive queue.
   void update(std::int64_t now_us);
@@ -74,8 +81,9 @@ class RxMonitor {
   RxCounters counters_{};
   bool received_ = false;
   bool timed_out_ = false;
-  bool e2e_error_ = false;  // the latest frame was rejected (held until the next accepted frame)
-  bool content_ok_ = true;  // of the latest accepted frame
+  bool e2e_error_ = false;        // the latest frame was rejected (held until the next accepted frame)
+  bool content_ok_ = true;        // of the latest accepted frame
+  bool resynchronising_ = false;  // timed out: the next frame only re-synchronises the counter
   RxCode reported_ = RxCode::kOk;
 };
 

@@ -406,6 +406,52 @@ TEST_F(EcuDriving, InjectedStaleCounterFrameIsReported) {
   EXPECT_EQ(status_of(h.last_road()), kNotExcited);
 }
 
+// A steering sensor stuck on one frame (same counter, same content) for 1 s: every copy is a repeat, the
+// frame times out after 5 cycles and stays timed out until the sender counts again. Before, each timeout
+// reset the receiver, the next copy was taken as a restart, and the status flapped Valid/Degraded.
+TEST_F(EcuDriving, AStuckSteeringSenderIsDegradedUntilItCountsAgain) {
+  h.stream.enabled[InputStream::kSteering] = false;
+  const std::uint8_t stuck = h.stream.last_counter(InputStream::kSteering);
+  const hal::CanFrame copy = test::make_frame<can::SAS_SteeringWheel>(test::steering_raw(h.signals), stuck);
+  int degraded = 0;
+  int checked = 0;
+  for (int ms = 0; ms < 1000; ++ms) {
+    if (ms % 20 == 0) {
+      h.port.push(copy);
+    }
+    h.step_ms();
+    if (ms >= 120 && ms % 10 == 5) {
+      ++checked;
+      degraded += status_of(h.last_road()) == kDegraded ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(degraded, checked);
+  EXPECT_EQ(h.next_diag().MUE_Rx_SAS, 1u);
+  h.stream.enabled[InputStream::kSteering] = true;
+  h.run_ms(60);
+  EXPECT_EQ(status_of(h.last_road()), kNotExcited);
+}
+
+// Values that pass the frame's content check but not the estimator's plausibility guard make the step
+// Degraded, and the frame that carried them reports invalid content (MUE_Rx_* = 3), as the degraded-mode
+// table says.
+TEST_F(EcuDriving, ImplausibleValuesAreDegradedWithInvalidContentOfTheirFrame) {
+  h.signals.yaw_rate_deg_s = 163.0;  // beyond max_abs_yaw_rate, 143 deg/s
+  h.run_ms(30);
+  EXPECT_EQ(status_of(h.last_road()), kDegraded);
+  can::MUE_Diagnostics::Raw diag = h.next_diag();
+  EXPECT_EQ(diag.MUE_Rx_VDY, 3u);
+  EXPECT_EQ(diag.MUE_Rx_SAS, 0u);
+  h.signals.yaw_rate_deg_s = 0.0;
+  h.signals.steering_deg = 3000.0;  // beyond max_abs_steer, 720 deg
+  h.run_ms(30);
+  EXPECT_EQ(status_of(h.last_road()), kDegraded);
+  h.next_diag();  // the window that saw the yaw rate's return
+  diag = h.next_diag();
+  EXPECT_EQ(diag.MUE_Rx_SAS, 3u);
+  EXPECT_EQ(diag.MUE_Rx_VDY, 0u);
+}
+
 TEST_F(EcuDriving, InjectedSnaFrameIsReportedAsInvalidContent) {
   auto raw = test::front_raw(h.signals);
   raw.WhlSpd_FL = can::ESC_WheelSpeeds_F::WhlSpd_FL::kSna;

@@ -175,16 +175,40 @@ TEST_F(RxMonitorTest, InvalidContentUntilAFrameWithUsableContent) {
   EXPECT_EQ(monitor.code(), RxCode::kOk);
 }
 
-TEST_F(RxMonitorTest, FirstFrameAfterATimeoutIsAcceptedWhateverItsCounter) {
+// After a timeout the first frame only re-synchronises the counter, whatever it is (the sender may have
+// restarted); the next frame in sequence shows the sender alive and is accepted.
+TEST_F(RxMonitorTest, AfterATimeoutTheSenderMustProveItIsAliveWithAFrameInSequence) {
   ASSERT_TRUE(send(0, 0));
   at(60 * kMs);
   ASSERT_EQ(monitor.code(), RxCode::kTimeout);
-  EXPECT_TRUE(send(9, 70));  // the sender restarted its counter
+  EXPECT_FALSE(send(9, 70));  // the sender restarted its counter: synchronised, not yet used
+  EXPECT_EQ(monitor.code(), RxCode::kTimeout);
+  EXPECT_FALSE(monitor.has_data());
+  EXPECT_TRUE(send(10, 80));
   EXPECT_EQ(monitor.code(), RxCode::kOk);
   EXPECT_TRUE(monitor.has_data());
   at(120 * kMs);
   EXPECT_EQ(monitor.code(), RxCode::kOk);
-  EXPECT_TRUE(send(10, 120));
+  EXPECT_TRUE(send(11, 120));
+}
+
+// A sender stuck on one frame (the same counter again and again) times out and is never accepted again:
+// before this rule every timeout reset the receiver, the stuck frame was taken as a fresh start, and the
+// data came back for 50 ms after every timeout.
+TEST_F(RxMonitorTest, AStuckSenderStaysTimedOut) {
+  ASSERT_TRUE(send(0, 0));
+  ASSERT_TRUE(send(1, 10));
+  std::int64_t t = 20;
+  for (; t < 1000; t += 10) {
+    EXPECT_FALSE(send(1, t)) << t << " ms";
+    at(t * kMs);
+    if (t > 70) {
+      EXPECT_FALSE(monitor.has_data()) << t << " ms";
+      EXPECT_EQ(monitor.code(), RxCode::kTimeout) << t << " ms";
+    }
+  }
+  EXPECT_TRUE(send(2, t));  // alive again: the stuck frame was the synchronisation, this its successor
+  EXPECT_TRUE(monitor.has_data());
 }
 
 TEST_F(RxMonitorTest, ReportedCodeKeepsAnEventShorterThanTheDiagnosticsCycle) {
