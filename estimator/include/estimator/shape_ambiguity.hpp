@@ -21,10 +21,10 @@
 
 namespace mu::est {
 
-// Below this resultant slip [-] the slip is wheel-speed noise, and a ratio of two curves that both
-// start at zero says nothing about their shapes.
+// A curve below this fraction of its peak [-] is compared no further: the ratio would only measure how
+// close to zero both curves start (and overflow in float at denormal values).
 template <typename Scalar>
-inline constexpr Scalar kMinComparedSlip = static_cast<Scalar>(1e-3L);
+inline constexpr Scalar kMinComparedShape = static_cast<Scalar>(1e-6L);
 
 // mu_true / mu_estimate over the consistent shapes: [low, high], 1 for the model's own shape.
 template <typename Scalar>
@@ -41,15 +41,14 @@ template <typename Scalar>
 ShapeRatioRange<Scalar> shape_ratio_range(const TypicalRoadSet<Scalar>& roads, Scalar model_utilisation,
                                           Scalar resultant_slip, Scalar estimate) {
   ShapeRatioRange<Scalar> range;
-  if (!(model_utilisation > Scalar(0)) || !(resultant_slip >= kMinComparedSlip<Scalar>) ||
-      !(estimate > Scalar(0))) {
+  if (!(model_utilisation > Scalar(0)) || !(resultant_slip > Scalar(0)) || !(estimate > Scalar(0))) {
     return range;
   }
   const Scalar slip = math::min(resultant_slip, Scalar(1));  // the curves are defined on 0 <= s <= 1
   for (std::size_t index = 0; index < roads.size(); ++index) {
     const TypicalRoad<Scalar>& road = roads[index];
     const Scalar shape = burckhardt_mu(road.road, slip) / road.peak.mu;
-    if (!(shape > Scalar(0))) {
+    if (!(shape >= kMinComparedShape<Scalar>)) {
       continue;
     }
     const Scalar ratio = model_utilisation / shape;
