@@ -195,7 +195,9 @@ class MotionEstimator {
   // rear_cornering_stiffness: of the rear axle [N/rad], > 0, for the v_y steady state.
   MotionEstimator(const VehicleParams<Scalar>& vehicle, const MotionEstimatorParams<Scalar>& tuning,
                   Scalar rear_cornering_stiffness)
-      : vehicle_(vehicle), tuning_(tuning), rear_cornering_stiffness_(rear_cornering_stiffness) {}
+      : vehicle_(vehicle), tuning_(tuning), rear_cornering_stiffness_(rear_cornering_stiffness) {
+    covariance_.bb = tuning.initial_accel_offset_sd * tuning.initial_accel_offset_sd;
+  }
 
   const MotionEstimate<Scalar>& update(const MotionInputs<Scalar>& inputs) {
     if (!motion_inputs_finite(inputs)) {
@@ -208,8 +210,17 @@ class MotionEstimator {
     return estimate_;
   }
 
-  // Forget the motion (after a long gap in the inputs), keeping the configuration.
-  void reset() { *this = MotionEstimator(vehicle_, tuning_, rear_cornering_stiffness_); }
+  // Forget the motion (after a long gap in the inputs), keeping the configuration and what was learnt of
+  // the a_x offset: a gap in the inputs says nothing about the accelerometer, and relearning it takes
+  // seconds of cruising that a manoeuvre right after the gap does not have (a 1 s outage before a stop
+  // left a -0.03 m/s^2 offset unlearnt, and the stop's v_x 0.6 m/s off).
+  void reset() {
+    const Scalar offset = accel_offset_;
+    const Scalar offset_variance = covariance_.bb;
+    *this = MotionEstimator(vehicle_, tuning_, rear_cornering_stiffness_);
+    accel_offset_ = offset;
+    covariance_.bb = offset_variance;
+  }
 
   const MotionEstimate<Scalar>& estimate() const { return estimate_; }
   Scalar accel_offset() const { return accel_offset_; }
@@ -272,16 +283,12 @@ class MotionEstimator {
     estimate_.long_velocity = long_velocity_;
   }
 
-  // [v_x, b] start from one reference sample and the offset's prior; an offset already learned is kept
-  // (a lost v_x says nothing about the accelerometer).
+  // v_x starts from one reference sample; the offset keeps what it knows (its prior before any learning,
+  // set at construction): a lost v_x says nothing about the accelerometer.
   void start_covariance() {
     const Scalar reference = tuning_.reference_noise;
-    const Scalar offset = tuning_.initial_accel_offset_sd;
     covariance_.vv = reference * reference;
     covariance_.vb = Scalar(0);
-    if (!initialised_) {
-      covariance_.bb = offset * offset;
-    }
   }
 
   // Prediction of [v_x, b] over dt: v_x += (a_x - b) dt, so F = [1 -dt; 0 1]. Returns the growth of

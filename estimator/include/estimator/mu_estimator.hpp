@@ -21,7 +21,10 @@
 //              lies outside its own 90 % band (1.645 sigma) around its average over nis_window_time (a
 //              filter still converging, or drifting along a direction the data do not fix, moves
 //              faster than its bounds admit).
-//   Valid      otherwise.
+//   Valid      otherwise, and entered only on a step whose update used excited coefficients (fresh
+//              evidence) or for an estimate that was Valid and has not been updated since (held through
+//              standstill or a Degraded period): a Converging estimate that settles at standstill stays
+//              Converging until data confirm it.
 
 #include <cstdint>
 
@@ -103,6 +106,7 @@ class MuEstimator {
     shape_point_ = {};
     has_average_ = false;
     settled_ = false;
+    held_valid_ = false;
   }
 
   const EstimatorOutput<Scalar>& step(const EstimatorInputs<Scalar>& raw_inputs) {
@@ -124,6 +128,7 @@ class MuEstimator {
     }
     had_usable_inputs_ = true;
     unusable_steps_ = 0;
+    informative_step_ = false;
 
     const BodyMotion<Scalar> body{motion.long_velocity, motion.lat_velocity, in.yaw_rate.value};
     const WheelSlips<Scalar> slips = kinematics_.update(body, steer, in.wheel_speed);
@@ -155,6 +160,7 @@ class MuEstimator {
     }
     note_filter_health(learned);
     output_.source = source(learned);
+    informative_step_ = output_.source != EstimateSource::kPriorOrHeld;
     publish_estimate(slips, loads, dt);
     finish(EstimatorStatus::kValid);
     return output_;
@@ -489,6 +495,11 @@ class MuEstimator {
   // header comment refine it.
   void finish(EstimatorStatus candidate) {
     const Scalar band = output_.mu_upper - output_.mu_lower;
+    // Valid is entered only on fresh evidence, a step whose update used excited coefficients, or kept for
+    // an estimate that was Valid and has not been updated since (held through standstill or a Degraded
+    // period). Time alone never makes an estimate Valid: a Converging estimate held at standstill
+    // settles inside its band only because nothing moves it any more.
+    const bool fresh_or_kept = informative_step_ || held_valid_;
     if (fault_steps_left_ > 0u) {
       output_.status = EstimatorStatus::kFault;
     } else if (candidate == EstimatorStatus::kDegraded) {
@@ -501,10 +512,16 @@ class MuEstimator {
       output_.has_estimate = false;
     } else if (!(band <= calibration_.status.valid_max_band_width) ||
                friction_.informed_time() < calibration_.status.min_informed_time ||
-               !(mean_nis_ <= calibration_.status.max_mean_nis) || friction_.on_state_box() || !settled_) {
+               !(mean_nis_ <= calibration_.status.max_mean_nis) || friction_.on_state_box() || !settled_ ||
+               !fresh_or_kept) {
       output_.status = EstimatorStatus::kConverging;
     } else {
       output_.status = EstimatorStatus::kValid;
+    }
+    if (output_.status == EstimatorStatus::kValid) {
+      held_valid_ = true;
+    } else if (informative_step_ || output_.status == EstimatorStatus::kFault) {
+      held_valid_ = false;  // updated (or faulted) since it was last Valid
     }
   }
 
@@ -528,6 +545,8 @@ class MuEstimator {
   std::uint32_t fault_steps_left_ = 0;
   std::uint32_t unusable_steps_ = 0;
   bool had_usable_inputs_ = false;
+  bool informative_step_ = false;  // this step's update used excited coefficients
+  bool held_valid_ = false;        // the estimate was Valid and nothing has updated it since
 };
 
 inline const char* to_string(EstimatorStatus status) {

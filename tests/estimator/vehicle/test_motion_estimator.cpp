@@ -305,6 +305,25 @@ void vx_grade_offset_learned_before_braking() {
 }
 VEHICLE_TEST_FLOAT_AND_DOUBLE(vx_grade_offset_learned_before_braking)
 
+// A reset after an input gap forgets the motion, not the accelerometer: the grade offset learnt while
+// cruising is kept, so a stop right after the gap integrates the corrected a_x (relearning it takes
+// seconds of cruising that the manoeuvre does not leave).
+template <typename Scalar>
+void vx_reset_keeps_the_learnt_offset() {
+  const double grade_accel = kG * std::sin(std::atan(0.029));
+  Run<Scalar> run;
+  cruise(run, 20.0, 30.0, grade_accel);
+  const Scalar learnt = run.estimator().accel_offset();
+  ASSERT_NEAR(static_cast<double>(learnt), grade_accel, 0.03);
+  run.estimator().reset();
+  EXPECT_EQ(run.estimator().accel_offset(), learnt);
+  EXPECT_FALSE(run.estimator().estimate().long_velocity_valid);
+  cruise(run, 20.0, 0.1, grade_accel);  // the wheels restart v_x
+  const StopResult result = abs_stop(run, 20.0, 0.6 * kG, grade_accel);
+  EXPECT_LT(result.max_error, 0.5);
+}
+VEHICLE_TEST_FLOAT_AND_DOUBLE(vx_reset_keeps_the_learnt_offset)
+
 // Issue 10, cause 1: the friction filter needs v_x to about 0.01 m/s at weak braking slip. With an
 // accelerometer of the plant's quality (bias -0.03 m/s^2, noise sigma 0.02 m/s^2), 20 s of cruise
 // teach the offset, and over a following 10 s stop at 2 m/s^2 with every wheel at 2 % slip (the wheels
