@@ -127,13 +127,13 @@ void Ecu::run_estimator(std::int64_t now_us) {
   const std::uint32_t start = cycles_.now();
   const Estimate& estimate = estimator_.step(inputs);
   const std::uint32_t step_cycles = cycles_.now() - start;
-  rx_.note_implausible(estimate.input_faults);
   const std::uint32_t step_us = cycles_to_us(step_cycles, cycles_.ticks_per_second());
   diagnostics_.step_cycles_last = step_cycles;
   diagnostics_.step_time_last_us = step_us;
   diagnostics_.step_time_max_us =
       step_us > diagnostics_.step_time_max_us ? step_us : diagnostics_.step_time_max_us;
   saturating_increment(diagnostics_.estimator_steps);
+  rx_.note_implausible(estimate.input_faults);
   published_ = published_from(estimate);
   refresh_diagnostics();
 }

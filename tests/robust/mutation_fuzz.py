@@ -26,16 +26,14 @@ import sys
 import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "hil"))
-from hil_can import Frame, e2e_crc, parse_line  # noqa: E402  (the tests' one reading of the contract)
+from hil_can import INPUT_IDS, OUTPUT_CYCLES_US, Frame, e2e_crc, parse_line  # noqa: E402  (the tests' one reading of the contract)
 
-INPUT_IDS = [0x0B0, 0x0B1, 0x0C0, 0x0D0, 0x0E0, 0x0F0]
-CYCLES_MS = {"0x300": 10, "0x301": 20, "0x302": 20, "0x303": 20, "0x310": 100}
 KINDS = ["drop", "bitflip", "repeat", "freeze", "content", "duplicate", "delay", "garbage"]
 
 def mutate(lines, rng, duration):
     """The mutated log and a description of the mutation."""
     kind = rng.choice(KINDS)
-    ids = set(rng.sample(INPUT_IDS, rng.randint(1, 3)))
+    ids = set(rng.sample(sorted(INPUT_IDS), rng.randint(1, 3)))
     start = rng.uniform(0.2, 0.7) * duration
     length = 10 ** rng.uniform(-2.0, 0.18)  # 10 ms .. 1.5 s, log-uniform
     end = start + length
@@ -87,9 +85,10 @@ def run(command, timeout):
 
 def check_row(row, failures, name):
     duration = float(row["duration_s"])
-    for frame, cycle_ms in CYCLES_MS.items():
-        if int(row[f"frames_{frame}"]) < int(duration * 1000 / cycle_ms):
-            failures["frames"].append(f"{name}: {row[f'frames_{frame}']} frames {frame}")
+    for can_id, cycle_us in OUTPUT_CYCLES_US.items():
+        column = f"frames_0x{can_id:03x}"
+        if int(row[column]) < int(duration * 1e6 / cycle_us):
+            failures["frames"].append(f"{name}: {row[column]} frames 0x{can_id:03x}")
     if int(row["e2e_errors"]) != 0 or int(row["malformed_lines"]) != 0:
         failures["frames"].append(f"{name}: e2e_errors {row['e2e_errors']}, malformed {row['malformed_lines']}")
     if row["false_valid"] not in ("nan", "") and float(row["false_valid"]) > 0.0:

@@ -145,9 +145,10 @@ class MuEstimator {
       const FrictionMeasurement<Scalar> measurement =
           friction_measurement(in, steer, dt, slips, loads, yaw_accel);
       learned = friction_.step(measurement, dt);
-      output_.excitation = excitation(measurement);
+      const OperatingPoint most_used = most_used_wheel(measurement, slips);
+      output_.excitation = math::clamp(most_used.utilisation, Scalar(0), Scalar(1));
       if (learned.updated) {
-        shape_point_ = informing_point(measurement, slips);
+        shape_point_ = most_used;
       }
       output_.nis = learned.nis;
       note_consistency(learned, dt);
@@ -368,27 +369,16 @@ class MuEstimator {
             true};
   }
 
-  static Scalar excitation(const FrictionMeasurement<Scalar>& m) {
-    Scalar largest = Scalar(0);
-    for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
-      const TyreForces<Scalar>& f = m.normalised_force[wheel];
-      const Scalar load = m.normal_force[wheel];
-      if (load > Scalar(0)) {
-        largest = math::max(largest, math::sqrt(f.fx * f.fx + f.fy * f.fy) / load);
-      }
-    }
-    return math::clamp(largest, Scalar(0), Scalar(1));
-  }
-
   static bool any(const PerWheel<bool>& flags) { return flags[0] || flags[1] || flags[2] || flags[3]; }
 
   // Where the tyres are used most this step: the model's utilisation |Fbar| / Fz of the most used
-  // wheel and its weighted Kiencke resultant slip (shape_ambiguity.hpp).
+  // wheel (the step's excitation) and its weighted Kiencke resultant slip (shape_ambiguity.hpp). A wheel
+  // without usable slips has no normalised force.
   struct OperatingPoint {
     Scalar utilisation = Scalar(0);
     Scalar resultant_slip = Scalar(0);
   };
-  OperatingPoint informing_point(const FrictionMeasurement<Scalar>& m,
+  OperatingPoint most_used_wheel(const FrictionMeasurement<Scalar>& m,
                                  const WheelSlips<Scalar>& slips) const {
     OperatingPoint point;
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
