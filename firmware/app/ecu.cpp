@@ -63,22 +63,21 @@ Ecu::Ecu(hal::CanPort& port, const hal::Clock& clock, const hal::CycleCounter& c
   refresh_diagnostics();
 }
 
-void Ecu::tick() {
-  const std::int64_t now_us = clock_.now_us();
+void Ecu::tick(std::int64_t release_us) {
   if (!started_) {
-    rx_.start(now_us);
+    rx_.start(release_us);
     started_ = true;
   }
-  scheduler_.tick(now_us, *this);
+  scheduler_.tick(release_us, clock_.now_us(), *this);
 }
 
-void Ecu::run_task(std::size_t index, std::int64_t now_us) {
+void Ecu::run_task(std::size_t index, std::int64_t grid_us) {
   switch (static_cast<EcuTask>(index)) {
     case EcuTask::kRxDrain:
-      drain(now_us);
+      drain(grid_us);
       break;
     case EcuTask::kEstimator:
-      run_estimator(now_us);
+      run_estimator(grid_us);
       break;
     case EcuTask::kTxRoadFriction:
       publisher_.send(encode_road_friction(published_));
@@ -98,20 +97,37 @@ void Ecu::run_task(std::size_t index, std::int64_t now_us) {
   }
 }
 
-void Ecu::drain(std::int64_t now_us) {
-  hal::RxFrame received{};
+// Frames are taken by their own reception stamps, up to the tick's grid time: a frame that arrived while
+// this tick was late waits for the next one. So a late tick reads the inputs an on-time tick would have
+// read, and the estimate does not depend on how late the ticks come.
+void Ecu::drain(std::int64_t grid_us) {
+  const std::int64_t drain_start_us = clock_.now_us();
   std::size_t taken = 0;
-  while (taken < kMaxFramesPerDrain && port_.receive(received)) {
-    rx_.receive(received.frame, now_us);
+  while (taken < kMaxFramesPerDrain && next_frame_due(grid_us, drain_start_us)) {
+    rx_.receive(next_frame_.frame, grid_us);
+    holding_frame_ = false;
     ++taken;
   }
   if (taken == kMaxFramesPerDrain) {
     saturating_increment(diagnostics_.drain_limit_hits);
   }
-  rx_.update(now_us);
+  rx_.update(grid_us);
 }
 
-void Ecu::run_estimator(std::int64_t now_us) {
+// A port stamps a frame when it arrived (SocketCAN's kernel stamps, a log's times) or when it hands it
+// over (the slcan port parses the UART's bytes in receive()). A stamp after the drain began is of the
+// second kind, or from a clock that runs ahead: the frame was waiting before this tick, so it is due now.
+bool Ecu::next_frame_due(std::int64_t grid_us, std::int64_t drain_start_us) {
+  if (!holding_frame_) {
+    if (!port_.receive(next_frame_)) {
+      return false;
+    }
+    holding_frame_ = true;
+  }
+  return next_frame_.timestamp_us <= grid_us || next_frame_.timestamp_us > drain_start_us;
+}
+
+void Ecu::run_estimator(std::int64_t grid_us) {
   if (calibration_error_ != est::CalibrationError::kNone) {
     refresh_diagnostics();
     return;
@@ -123,7 +139,7 @@ void Ecu::run_estimator(std::int64_t now_us) {
     refresh_diagnostics();
     return;
   }
-  const est::EstimatorInputs<float> inputs = condition(rx_.snapshot(), step_dt(now_us));
+  const est::EstimatorInputs<float> inputs = condition(rx_.snapshot(), step_dt(grid_us));
   const std::uint32_t start = cycles_.now();
   const Estimate& estimate = estimator_.step(inputs);
   const std::uint32_t step_cycles = cycles_.now() - start;
@@ -138,11 +154,11 @@ void Ecu::run_estimator(std::int64_t now_us) {
   refresh_diagnostics();
 }
 
-// dt from the clock; the first step has no predecessor and takes the nominal period.
-float Ecu::step_dt(std::int64_t now_us) {
-  const std::int64_t gap_us = now_us - last_step_us_;
+// dt between the steps' grid times; the first step has no predecessor and takes the nominal period.
+float Ecu::step_dt(std::int64_t grid_us) {
+  const std::int64_t gap_us = grid_us - last_step_us_;
   const bool measured = stepped_;
-  last_step_us_ = now_us;
+  last_step_us_ = grid_us;
   stepped_ = true;
   if (!measured) {
     return nominal_dt_;

@@ -30,18 +30,22 @@ class Ecu final : private TaskRunner {
   Ecu(hal::CanPort& port, const hal::Clock& clock, const hal::CycleCounter& cycles,
       const est::Calibration<float>& calibration);
 
-  // Call once per kTickPeriodUs of clock time.
-  void tick();
+  // Call once per kTickPeriodUs of clock time. `release_us` is the grid point this call was meant for (a
+  // real-time loop's release time); the tick runs on it even when the call comes up to a period late.
+  // Without it the clock's time is the release.
+  void tick(std::int64_t release_us);
+  void tick() { tick(clock_.now_us()); }
 
   const EcuDiagnostics& diagnostics() const { return diagnostics_; }
   // The estimator and its internals, read-only, for host diagnosis (mu_ecu --trace).
   const est::MuEstimator<float>& estimator() const { return estimator_; }
 
  private:
-  void run_task(std::size_t index, std::int64_t now_us) override;
-  void drain(std::int64_t now_us);
-  void run_estimator(std::int64_t now_us);
-  float step_dt(std::int64_t now_us);
+  void run_task(std::size_t index, std::int64_t grid_us) override;
+  void drain(std::int64_t grid_us);
+  bool next_frame_due(std::int64_t grid_us, std::int64_t drain_start_us);
+  void run_estimator(std::int64_t grid_us);
+  float step_dt(std::int64_t grid_us);
   void send_diagnostics();
   void refresh_diagnostics();
 
@@ -56,6 +60,8 @@ class Ecu final : private TaskRunner {
   Publisher publisher_;
   PublishedEstimate published_{};
   EcuDiagnostics diagnostics_{};
+  hal::RxFrame next_frame_{};  // taken from the port, stamped after the grid time of the tick that took it
+  bool holding_frame_ = false;
   std::int64_t last_step_us_ = 0;
   bool stepped_ = false;
   bool started_ = false;

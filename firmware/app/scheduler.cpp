@@ -19,17 +19,16 @@ Scheduler::Scheduler(const TaskConfig* tasks, std::size_t count, const hal::Cycl
   }
 }
 
-void Scheduler::tick(std::int64_t now_us, TaskRunner& runner) {
+void Scheduler::tick(std::int64_t release_us, std::int64_t now_us, TaskRunner& runner) {
   if (!started_) {
-    start_us_ = now_us;
+    start_us_ = release_us;
     started_ = true;
   }
-  const std::int64_t elapsed = now_us - start_us_;
-  // The nearest grid point, not the one below: the grid is anchored at the first call, and a real-time
-  // caller's ticks jitter around their grid points on either side of that first phase. With the floor,
-  // a tick that came earlier in its period than the first one read as a repeat of the previous tick and
-  // was dropped (mu_ecu --tick-jitter 300 lost a quarter of the output frames). Up to half a tick early
-  // or late now lands on the right tick.
+  const std::int64_t elapsed = release_us - start_us_;
+  // The nearest grid point, not the one below: a caller without a grid of its own passes its clock, and
+  // its ticks jitter around their grid points on either side of the first call's phase. With the floor, a
+  // tick that came earlier in its period than the first one read as a repeat of the previous tick and was
+  // dropped (mu_ecu --tick-jitter 300 lost a quarter of the output frames).
   const std::int64_t tick = (elapsed + kTickUs / 2) / kTickUs;
   if (elapsed < 0 || tick < current_tick_) {
     saturating_increment(stats_.clock_faults);
@@ -44,8 +43,10 @@ void Scheduler::tick(std::int64_t now_us, TaskRunner& runner) {
   account_load(tick);
   current_tick_ = tick;
 
+  const std::int64_t grid_us = start_us_ + tick * kTickUs;
+  const std::int64_t lateness_us = now_us > grid_us ? now_us - grid_us : 0;
   const std::uint32_t tick_start = cycles_.now();
-  run_released(now_us, elapsed - tick * kTickUs, tick_start, runner, fault);
+  run_released(grid_us, lateness_us, tick_start, runner, fault);
   const std::uint32_t busy_us = elapsed_us(tick_start);
 
   stats_.tick_last_us = busy_us;
@@ -80,14 +81,14 @@ bool Scheduler::take_release(std::size_t index, std::int64_t tick) {
   return on_tick;
 }
 
-void Scheduler::run_released(std::int64_t now_us, std::int64_t lateness_us, std::uint32_t tick_start,
+void Scheduler::run_released(std::int64_t grid_us, std::int64_t lateness_us, std::uint32_t tick_start,
                              TaskRunner& runner, bool& fault) {
   for (std::size_t i = 0; i < count_; ++i) {
     if (!take_release(i, current_tick_)) {
       continue;
     }
     const std::uint32_t task_start = cycles_.now();
-    runner.run_task(i, now_us);
+    runner.run_task(i, grid_us);
     TaskStats& stats = task_stats_[i];
     stats.last_us = elapsed_us(task_start);
     stats.max_us = stats.last_us > stats.max_us ? stats.last_us : stats.max_us;

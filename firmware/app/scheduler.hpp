@@ -1,10 +1,16 @@
 #pragma once
 // Time-triggered cyclic executive on a 1 ms tick (ecosystem.md 4.7).
 //
-// The tick number comes from the HAL clock, not from the number of calls: tick n is the n-th whole
-// millisecond since the first call. A call that finds the clock several ticks further runs only the
-// releases due at the current tick; the releases of the ticks in between are skipped and counted, so a
-// stall never turns into a catch-up burst. A call within a tick that already ran does nothing.
+// The tick number comes from the release time the caller gives, not from the number of calls: tick n is
+// released n whole milliseconds after the first call's release. A call that finds the release several
+// ticks further runs only the releases due at the current tick; the releases of the ticks in between are
+// skipped and counted, so a stall never turns into a catch-up burst. A call within a tick that already
+// ran does nothing.
+//
+// The tasks run on the tick's grid time (first release + n ms), not on the clock: how late a wake-up came
+// changes the timing statistics only, never what the tasks compute. A caller that knows its release grid
+// (the real-time loops, the replay driver) passes it with the clock time; then a tick up to one whole
+// period late still runs as its own tick.
 //
 // Timing faults, each counted (lessons.md 2.4):
 //   tick overrun   the tick's tasks took longer than one tick (the next tick would have fired while busy);
@@ -53,10 +59,11 @@ struct SchedulerStats {
 // A cycle-counter difference in microseconds (0 for a counter without a rate), saturated to 32 bits.
 std::uint32_t cycles_to_us(std::uint32_t cycles, std::uint32_t ticks_per_second);
 
-// What the scheduler calls for a released task; `index` is the task's row in the table.
+// What the scheduler calls for a released task; `index` is the task's row in the table, `grid_us` the
+// tick's grid time.
 class TaskRunner {
  public:
-  virtual void run_task(std::size_t index, std::int64_t now_us) = 0;
+  virtual void run_task(std::size_t index, std::int64_t grid_us) = 0;
 
  protected:
   ~TaskRunner() = default;
@@ -73,7 +80,11 @@ class Scheduler {
   // `tasks` must outlive the scheduler; rows beyond kMaxTasks are ignored.
   Scheduler(const TaskConfig* tasks, std::size_t count, const hal::CycleCounter& cycles);
 
-  void tick(std::int64_t now_us, TaskRunner& runner);
+  // `release_us`: when the caller meant this tick to run (its grid point); `now_us`: the clock when it
+  // does, for the lateness that the deadlines count. A release between grid points is taken to the
+  // nearest one, so a caller without a grid of its own may pass the clock for both.
+  void tick(std::int64_t release_us, std::int64_t now_us, TaskRunner& runner);
+  void tick(std::int64_t now_us, TaskRunner& runner) { tick(now_us, now_us, runner); }
 
   std::size_t task_count() const { return count_; }
   const TaskStats& task(std::size_t index) const { return task_stats_[index]; }
@@ -85,7 +96,7 @@ class Scheduler {
   // Releases of one task in the ticks from its pending release up to `tick`: the ones before `tick` are
   // skipped; returns whether one falls on `tick`.
   bool take_release(std::size_t index, std::int64_t tick);
-  void run_released(std::int64_t now_us, std::int64_t lateness_us, std::uint32_t tick_start,
+  void run_released(std::int64_t grid_us, std::int64_t lateness_us, std::uint32_t tick_start,
                     TaskRunner& runner, bool& fault);
   void account_skip(std::int64_t skipped, bool& fault);
   void account_load(std::int64_t tick);

@@ -12,8 +12,9 @@ namespace mu::host {
 
 const char* const kUsage =
     "usage: mu_ecu --can IFACE [--duration SECONDS] [--rt-priority N] [--calib FILE] [--quiet]\n"
-    "       mu_ecu --replay IN.log --out OUT.log [--tx-interface NAME] [--tick-jitter US [--seed N]]\n"
-    "              [--trace TRACE.csv] [--max-gap SECONDS] [--strict] [--calib FILE] [--quiet]\n"
+    "       mu_ecu --replay IN.log --out OUT.log [--tx-interface NAME] [--tick-jitter US]\n"
+    "              [--tick-loss PERCENT] [--seed N] [--trace TRACE.csv] [--max-gap SECONDS]\n"
+    "              [--strict] [--calib FILE] [--quiet]\n"
     "  --can IFACE        run live on a SocketCAN interface (e.g. vcan0, can0), 1 ms tick\n"
     "  --duration SECONDS live only: stop after this long (default: run until SIGINT/SIGTERM)\n"
     "  --rt-priority N    live only: run under SCHED_FIFO priority N (1..99) with memory locked\n"
@@ -23,9 +24,10 @@ const char* const kUsage =
     "                     Outputs appear under their names only when the replay succeeded, and never\n"
     "                     overwrite an input or each other\n"
     "  --tx-interface N   replay only: interface name written on the output lines (default can0)\n"
-    "  --tick-jitter US   replay only: run each 1 ms tick up to US microseconds (0..499) late, at random, "
-    "as\n"
-    "                     a loaded real-time target does; --seed N (default 1) picks the sequence\n"
+    "  --tick-jitter US   replay only: run each 1 ms tick up to US microseconds (0..999) late, at random,\n"
+    "                     as a loaded real-time target does\n"
+    "  --tick-loss PERCENT replay only: leave out this share of the 1 ms ticks (0..50), at random, as a\n"
+    "                     target that misses wake-ups does; --seed N (default 1) picks the sequences\n"
     "  --trace TRACE.csv  replay only: one CSV row per estimator step with its internal signals (v_x, v_y,\n"
     "                     slips, loads, filter states and standard deviations) for diagnosis\n"
     "  --max-gap SECONDS  replay only: a step between consecutive log timestamps longer than this, either\n"
@@ -43,9 +45,11 @@ constexpr std::size_t kMaxLinuxInterfaceName = 15;  // IFNAMSIZ - 1
 constexpr std::size_t kMaxLogInterfaceName = 16;    // canlog::kMaxInterfaceLength
 constexpr double kMaxDurationSeconds = 1.0e6;
 constexpr int kMaxRtPriority = 99;  // sched_get_priority_max(SCHED_FIFO) on Linux
-// The scheduler numbers a tick by its nearest grid point from the first tick (Scheduler::tick), so two
-// ticks' lateness may differ by less than half a tick; more would run some ticks twice and skip others.
-constexpr std::int64_t kMaxTickJitterUs = fw::Scheduler::kTickUs / 2 - 1;
+// A tick runs on its own grid point when it comes less than one period late (Scheduler::tick); one period
+// late it is the next tick.
+constexpr std::int64_t kMaxTickJitterUs = fw::Scheduler::kTickUs - 1;
+// Beyond half the ticks lost the run measures a stalled target, not a disturbed one.
+constexpr std::uint64_t kMaxTickLossPercent = 50;
 
 // A whitespace-delimited token of printable ASCII, as candump writes interface names.
 bool is_token(const std::string& text, std::size_t max_length) {
@@ -180,7 +184,7 @@ class Parser {
       return parse_priority(text, out.rt_priority) ||
              fail("--rt-priority: \"" + text + "\" is not a priority from 1 to 99");
     }
-    if (word == "--tick-jitter" || word == "--seed") {
+    if (word == "--tick-jitter" || word == "--tick-loss" || word == "--seed") {
       std::string text;
       if (!value(word, text)) {
         return false;
@@ -196,10 +200,17 @@ class Parser {
       if (!parse_bounded(text, kMaxTickJitterUs, number)) {
         return fail("--tick-jitter: \"" + text + "\" is not a number of microseconds from 0 to " +
                     std::to_string(kMaxTickJitterUs) +
-                    " (under half a tick: the scheduler takes each tick to its " +
-                    "nearest 1 ms grid point)");
+                    " (under one tick: a tick one period late is the next one)");
       }
       out.tick_jitter_us = static_cast<std::int64_t>(number);
+      return true;
+    }
+    if (word == "--tick-loss") {
+      if (!parse_bounded(text, kMaxTickLossPercent, number)) {
+        return fail("--tick-loss: \"" + text + "\" is not a whole percentage from 0 to " +
+                    std::to_string(kMaxTickLossPercent));
+      }
+      out.tick_loss_percent = static_cast<std::uint32_t>(number);
       return true;
     }
     if (!parse_bounded(text, 0xFFFFFFFFU, number)) {
@@ -224,8 +235,8 @@ class Parser {
     }
     if (live) {
       out.mode = Mode::kLive;
-      for (const char* option :
-           {"--out", "--tx-interface", "--tick-jitter", "--seed", "--trace", "--max-gap", "--strict"}) {
+      for (const char* option : {"--out", "--tx-interface", "--tick-jitter", "--tick-loss", "--seed",
+                                 "--trace", "--max-gap", "--strict"}) {
         if (given(option)) {
           return fail(std::string(option) + " is for --replay only");
         }
@@ -243,8 +254,8 @@ class Parser {
     if (!given("--out")) {
       return fail("--replay needs --out OUT.log");
     }
-    if (given("--seed") && !given("--tick-jitter")) {
-      return fail("--seed picks the --tick-jitter sequence: give --tick-jitter too");
+    if (given("--seed") && !given("--tick-jitter") && !given("--tick-loss")) {
+      return fail("--seed picks the --tick-jitter and --tick-loss sequences: give one of them too");
     }
     return is_token(out.tx_interface, kMaxLogInterfaceName) ||
            fail("--tx-interface: \"" + out.tx_interface + "\" is not an interface name (1 to 16 characters)");

@@ -23,7 +23,8 @@ struct Options {
   std::int64_t duration_us = 0;       // --duration (live): stop after this long; 0 = at SIGINT/SIGTERM
   int rt_priority = 0;              // --rt-priority (live): SCHED_FIFO priority 1..99; 0 = normal scheduling
   std::int64_t tick_jitter_us = 0;  // --tick-jitter (replay): each tick up to this late; 0 = on the grid
-  std::uint32_t seed = 1;           // --seed (replay, with --tick-jitter): the lateness sequence
+  std::uint32_t tick_loss_percent = 0;  // --tick-loss (replay): share of the ticks left out
+  std::uint32_t seed = 1;  // --seed (replay, with --tick-jitter or --tick-loss): the disturbance sequences
   std::int64_t max_gap_us = 5000000;  // --max-gap (replay): longer log-time steps are discontinuities
   bool strict = false;                // --strict (replay): stop at a malformed line or a discontinuity
 };

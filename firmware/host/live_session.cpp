@@ -110,11 +110,10 @@ int run_live_session(const Options& options, const est::Calibration<float>& cali
 
   const std::int64_t start_us = clock.now_us();
   const std::int64_t stop_us = options.duration_us > 0 ? start_us + options.duration_us : INT64_MAX;
-  // The first tick starts the ECU's millisecond grid at about start_us. The later ones are released half
-  // a tick into each millisecond, so that wake-up jitter of up to half a tick either way still lands in
-  // the intended millisecond instead of repeating one and skipping the next.
-  ecu.tick();
-  std::int64_t release_us = start_us + fw::kTickUs / 2;
+  // The first tick starts the ECU's millisecond grid at start_us; every tick is told its grid point, so a
+  // wake-up up to a period late still runs as its own tick and reads the inputs of its grid time.
+  std::int64_t release_us = start_us;
+  ecu.tick(release_us);
   std::int64_t next_status_us = start_us + fw::kStatusPeriodUs;
   std::uint64_t dropped_releases = 0;
   while (g_stop_requested == 0) {
@@ -128,7 +127,7 @@ int run_live_session(const Options& options, const est::Calibration<float>& cali
     if (g_stop_requested != 0) {
       break;
     }
-    ecu.tick();
+    ecu.tick(release_us);
     const std::int64_t now_us = clock.now_us();
     if (!options.quiet && now_us >= next_status_us) {
       print_status(now_us - start_us, ecu.diagnostics(), port, dropped_releases);

@@ -161,7 +161,8 @@ void print_summary(const ReplaySummary& summary, double wall_seconds) {
 
 ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::DiagnosticSink* diagnostics,
                          const est::Calibration<float>& calibration, const hal::ReplayOptions& options,
-                         const ReplayStatus& status, const TickJitter& jitter, const StepObserver& observer) {
+                         const ReplayStatus& status, const TickDisturbances& disturbances,
+                         const StepObserver& observer) {
   hal::ReplayPort port(input, output, diagnostics, options);
   const hal::VirtualCycleCounter cycles(port.clock());
   fw::Ecu ecu(port, port.clock(), cycles, calibration);
@@ -170,8 +171,8 @@ ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::
   summary.start_us = port.start_us();
   std::int64_t next_status_us = port.start_us() + fw::kStatusPeriodUs;
   std::uint32_t steps_seen = 0;
-  const auto tick = [&] {
-    ecu.tick();
+  const auto tick = [&](std::int64_t release_us) {
+    ecu.tick(release_us);
     ++summary.ticks;
     if (observer && ecu.diagnostics().estimator_steps != steps_seen) {
       steps_seen = ecu.diagnostics().estimator_steps;
@@ -184,10 +185,16 @@ ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::
           ((port.clock().now_us() - next_status_us) / fw::kStatusPeriodUs + 1) * fw::kStatusPeriodUs;
     }
   };
-  if (jitter.max_us > 0) {
-    std::mt19937 generator(jitter.seed);
-    std::uniform_int_distribution<std::int64_t> lateness(0, jitter.max_us);
-    fw::replay_until_finished(port, tick, [&] { return lateness(generator); });
+  if (disturbances.max_late_us > 0 || disturbances.loss_percent > 0) {
+    std::mt19937 generator(disturbances.seed);
+    std::uniform_int_distribution<std::int64_t> lateness(0, disturbances.max_late_us);
+    std::uniform_int_distribution<std::uint32_t> percent(0, 99);
+    fw::replay_until_finished(port, tick, [&] {
+      fw::TickDisturbance disturbance;
+      disturbance.late_us = lateness(generator);
+      disturbance.skipped = percent(generator) < disturbances.loss_percent;
+      return disturbance;
+    });
   } else {
     fw::replay_until_finished(port, tick);
   }
@@ -237,9 +244,9 @@ int run_replay_session(const Options& options, const est::Calibration<float>& ca
   const ReplayStatus status = options.quiet ? ReplayStatus{} : ReplayStatus{print_status};
 
   const auto wall_start = std::chrono::steady_clock::now();
-  const TickJitter jitter{options.tick_jitter_us, options.seed};
+  const TickDisturbances disturbances{options.tick_jitter_us, options.tick_loss_percent, options.seed};
   const ReplaySummary summary =
-      replay_log(source, sink, &reporter, calibration, replay_options, status, jitter, observer);
+      replay_log(source, sink, &reporter, calibration, replay_options, status, disturbances, observer);
   const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall_start;
 
   // Every return before the commits leaves the outputs' final names as they were.

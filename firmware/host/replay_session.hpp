@@ -34,9 +34,11 @@ using ReplayStatus =
 
 // The whole replay over streams: one Ecu::tick per millisecond of log time until the port is finished
 // (or the output fails). The execution-time counter is virtual, so the output depends on the log only.
-// Disturbed tick times (mu_ecu --tick-jitter): each tick up to max_us late, uniformly, from `seed`.
-struct TickJitter {
-  std::int64_t max_us = 0;
+// Disturbed ticks (mu_ecu --tick-jitter, --tick-loss): each tick up to max_late_us late, uniformly, and
+// loss_percent of them left out, from `seed`.
+struct TickDisturbances {
+  std::int64_t max_late_us = 0;
+  std::uint32_t loss_percent = 0;
   std::uint32_t seed = 1;
 };
 
@@ -45,7 +47,8 @@ using StepObserver = std::function<void(std::int64_t now_us, const fw::Ecu&)>;
 
 ReplaySummary replay_log(hal::ByteSource& input, hal::ByteSink& output, canlog::DiagnosticSink* diagnostics,
                          const est::Calibration<float>& calibration, const hal::ReplayOptions& options,
-                         const ReplayStatus& status, const TickJitter& jitter = TickJitter{},
+                         const ReplayStatus& status,
+                         const TickDisturbances& disturbances = TickDisturbances{},
                          const StepObserver& observer = StepObserver{});
 
 // `mu_ecu --replay`: files, messages on stderr, exit status (0, or 1 for an unusable file).

@@ -139,10 +139,10 @@ extern "C" int firmware_main() {
   auto& ecu = g_ecu.construct(port, port.clock(), timer, g_calibration);
   CostLog cost(cost_file);
   std::uint64_t ticks = 0;
-  mu::fw::replay_until_finished(port, [&] {
+  mu::fw::replay_until_finished(port, [&](std::int64_t release_us) {
     const std::uint32_t steps_before = ecu.diagnostics().estimator_steps;
     const std::uint32_t start = timer.now();
-    ecu.tick();
+    ecu.tick(release_us);
     const std::uint32_t tick_cycles = timer.now() - start;
     const bool stepped = ecu.diagnostics().estimator_steps != steps_before;
     cost.record(ticks++, tick_cycles, stepped ? ecu.diagnostics().step_cycles_last : 0U);

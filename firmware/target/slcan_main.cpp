@@ -48,6 +48,6 @@ extern "C" int firmware_main() {
     const mu::fw::Release next = mu::fw::next_release(release_us, clock.now_us(), mu::fw::kTickUs);
     release_us = next.at_us;
     mu::board::sleep_until(clock, release_us);
-    ecu.tick();
+    ecu.tick(release_us);
   }
 }

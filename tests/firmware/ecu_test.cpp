@@ -495,6 +495,47 @@ TEST(EcuTiming, StallIsCountedInTaskOverrunsWithoutACatchUpBurst) {
   EXPECT_EQ(h.ecu->diagnostics().scheduler.skipped_ticks, 35u);
 }
 
+// A tick that runs late takes the frames stamped up to its grid point; one that arrived while it was late
+// waits for the next tick, so the estimator step of a late tick reads what an on-time step would have.
+TEST(EcuTiming, AFrameArrivingWhileATickIsLateWaitsForTheNextTick) {
+  EcuHarness h;
+  h.inputs_on = false;
+  h.run_ms(10);  // ticks 0..9; the clock is on tick 10's grid point, an estimator tick
+  const std::int64_t grid_us = h.clock.now_us();
+  hal::CanFrame foreign{};
+  foreign.id = 0x555;
+  foreign.len = 8;
+  h.port.push(foreign);  // stamped on the grid point
+  h.clock.advance(600);
+  h.port.push(foreign);  // stamped while the tick is 600 us late
+  h.ecu->tick(grid_us);
+  EXPECT_EQ(h.ecu->diagnostics().ignored_frames, 1u);
+  h.clock.set(grid_us + 1000);
+  h.run_ms(10);  // ticks 11..20
+  EXPECT_EQ(h.ecu->diagnostics().ignored_frames, 2u);
+  EXPECT_EQ(h.ecu->diagnostics().scheduler.repeated_calls, 0u);
+  EXPECT_EQ(h.ecu->diagnostics().scheduler.skipped_ticks, 0u);
+}
+
+// A port that stamps a frame when it hands it over (the slcan port parses its UART in receive()) gives
+// stamps after the drain began: such a frame was waiting before the tick and is taken at once, so a late
+// tick does not hold back a polled port's frames one by one.
+TEST(EcuTiming, AFrameStampedAfterTheDrainBeganIsTakenAtOnce) {
+  EcuHarness h;
+  h.inputs_on = false;
+  h.run_ms(10);
+  const std::int64_t grid_us = h.clock.now_us();
+  hal::CanFrame foreign{};
+  foreign.id = 0x555;
+  foreign.len = 8;
+  h.clock.set(grid_us + 800);
+  h.port.push(foreign);
+  h.port.push(foreign);
+  h.clock.set(grid_us + 600);  // the drain begins before the port stamped them
+  h.ecu->tick(grid_us);
+  EXPECT_EQ(h.ecu->diagnostics().ignored_frames, 2u);
+}
+
 TEST(EcuTiming, SlowTicksShowAsOverrunsStepTimeAndLoad) {
   EcuHarness h;
   h.cycles.set_per_read(400);  // every cycle-counter read is 400 us after the previous one

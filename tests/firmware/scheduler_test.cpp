@@ -28,8 +28,9 @@ class RecordingRunner final : public TaskRunner {
   RecordingRunner(const Scheduler& scheduler, FakeCycleCounter& cycles)
       : scheduler_(scheduler), cycles_(cycles) {}
 
-  void run_task(std::size_t index, std::int64_t /*now_us*/) override {
+  void run_task(std::size_t index, std::int64_t grid_us) override {
     runs.push_back({scheduler_.current_tick(), index});
+    grid_times.push_back(grid_us);
     for (const Cost& cost : costs_) {
       if (cost.task == index && (cost.tick < 0 || cost.tick == scheduler_.current_tick())) {
         cycles_.jump(cost.us);
@@ -43,6 +44,7 @@ class RecordingRunner final : public TaskRunner {
   void clear_costs() { costs_.clear(); }
 
   std::vector<TaskRun> runs;
+  std::vector<std::int64_t> grid_times;
 
  private:
   struct Cost {
@@ -131,6 +133,25 @@ TEST_F(SchedulerTest, TicksJitteringAroundTheFirstPhaseAreAllRun) {
   EXPECT_EQ(scheduler.stats().skipped_ticks, 0u);
   EXPECT_EQ(scheduler.current_tick(), 2000);
   EXPECT_EQ(ticks_of(0).size(), 2001u);
+}
+
+// A caller that passes its release grid (the real-time loops, the replay driver) may come up to a whole
+// period late: every tick still runs once, its tasks see the grid time and not the clock, and only the
+// deadlines see the lateness.
+TEST_F(SchedulerTest, LateCallsWithTheirReleaseRunOnTheirGridPoint) {
+  std::mt19937 rng(5u);
+  std::uniform_int_distribution<std::int64_t> lateness(0, 999);
+  for (std::int64_t t = 0; t <= 2000; ++t) {
+    const std::int64_t release_us = kStartUs + t * 1000;
+    scheduler.tick(release_us, release_us + (t == 0 ? 0 : lateness(rng)), runner);
+  }
+  EXPECT_EQ(scheduler.stats().repeated_calls, 0u);
+  EXPECT_EQ(scheduler.stats().skipped_ticks, 0u);
+  EXPECT_EQ(ticks_of(0).size(), 2001u);
+  for (std::size_t i = 0; i < runner.runs.size(); ++i) {
+    EXPECT_EQ(runner.grid_times[i], kStartUs + runner.runs[i].tick * 1000) << i;
+  }
+  EXPECT_EQ(scheduler.task(0).deadline_misses, 0u);  // 1000 us deadline, lateness under it
 }
 
 TEST_F(SchedulerTest, ClockGoingBackwardsIsCountedAndIgnored) {

@@ -104,11 +104,13 @@ if(TARGET mu_ecu)
     STDERR "malformed.log:2: malformed line skipped \\([^)]+\\)\n[^\n]*malformed.log:4: malformed line skipped[^\n]*\n[^\n]*malformed.log:5: malformed line skipped[^\n]*\n.*3 malformed lines skipped")
   hal_mu_ecu_cli(status_per_log_second EXIT 0 ARGS --replay ${data}/malformed.log --out ${out}/status.log
     STDERR "mu_ecu t 1.000 s \\| [A-Za-z]+ mu " REJECT "t 2.000 s")
-  # Over half a tick the scheduler would take some ticks to a neighbour's grid point and drop their frames.
-  hal_mu_ecu_cli(tick_jitter_too_large EXIT 2 ARGS --replay ${data}/malformed.log --out ${out}/j.log --tick-jitter 500
-    STDERR "--tick-jitter: \"500\" is not a number of microseconds from 0 to 499 \\(under half a tick")
+  # A tick one whole period late is the next tick.
+  hal_mu_ecu_cli(tick_jitter_too_large EXIT 2 ARGS --replay ${data}/malformed.log --out ${out}/j.log --tick-jitter 1000
+    STDERR "--tick-jitter: \"1000\" is not a number of microseconds from 0 to 999 \\(under one tick")
   hal_mu_ecu_cli(seed_without_tick_jitter EXIT 2 ARGS --replay ${data}/malformed.log --out ${out}/j.log --seed 3
-    STDERR "--seed picks the --tick-jitter sequence")
+    STDERR "--seed picks the --tick-jitter and --tick-loss sequences")
+  hal_mu_ecu_cli(tick_loss_replay EXIT 0 ARGS --quiet --replay ${data}/malformed.log --out ${out}/lossy.log
+    --tick-loss 5 --tick-jitter 900 --seed 7 STDERR "replay done")
   hal_mu_ecu_cli(tick_jitter_is_for_replay EXIT 2 ARGS --can vcan0 --tick-jitter 100 STDERR "--tick-jitter is for --replay only")
   hal_mu_ecu_cli(tick_jitter_replay EXIT 0 ARGS --quiet --replay ${data}/malformed.log --out ${out}/jittered.log
     --tick-jitter 400 --seed 7 STDERR "replay done")

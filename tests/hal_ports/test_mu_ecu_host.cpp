@@ -97,7 +97,10 @@ TEST(hal, CommandLineRefusals) {
        "--max-gap: \"0\" is not a positive number of seconds"},
       {{"--can", "vcan0", "--max-gap", "3"}, "--max-gap is for --replay only"},
       {{"--can", "vcan0", "--strict"}, "--strict is for --replay only"},
-      {{"--replay", "x", "--out", "y", "--tick-jitter", "500"}, "--tick-jitter: \"500\" is not a number"},
+      {{"--replay", "x", "--out", "y", "--tick-jitter", "1000"}, "--tick-jitter: \"1000\" is not a number"},
+      {{"--replay", "x", "--out", "y", "--tick-loss", "51"}, "--tick-loss: \"51\" is not a whole percentage"},
+      {{"--replay", "x", "--out", "y", "--tick-loss", "0.5"}, "--tick-loss: \"0.5\" is not a whole"},
+      {{"--can", "vcan0", "--tick-loss", "1"}, "--tick-loss is for --replay only"},
   };
   for (const auto& [words, message] : cases) {
     const Parsed p = parse(words);

@@ -141,17 +141,64 @@ TEST_F(ReplayPipeline, StatusIsReportedOncePerSecondOfLogTime) {
   }
 }
 
-// The largest lateness mu_ecu --tick-jitter accepts: every tick still lands on its own grid point, so
-// none is run twice or skipped and the ECU loses no output frame (at 900 us it lost some); a late last
-// tick may add one at the end.
-TEST_F(ReplayPipeline, TickJitterUpToTheLimitLosesNoOutputFrame) {
-  hal::MemoryByteSource source(log_->data(), log_->size());
+// The output frames of a log, without their times.
+std::vector<canlog::LogRecord> frames_of(const std::string& log) {
+  std::vector<canlog::LogRecord> records = read_records(log);
+  for (canlog::LogRecord& record : records) {
+    record.time_us = 0;
+  }
+  return records;
+}
+
+struct EstimateSummary {
+  float final = 0.0F;
+  float mean = 0.0F;
+};
+
+// The estimator's mu_peak over the steps of one replay (the value the ECU publishes while it has one).
+EstimateSummary replay_estimate(const std::string& log, const TickDisturbances& disturbances) {
+  hal::MemoryByteSource source(log.data(), log.size());
   hal::test::StringSink sink;
-  const ReplaySummary jittered = replay_log(source, sink, nullptr, est::Calibration<float>{},
-                                            hal::ReplayOptions{}, {}, TickJitter{499, 7});
-  EXPECT_GE(jittered.port.frames_transmitted, summary_.port.frames_transmitted);
-  EXPECT_EQ(jittered.diagnostics.scheduler.repeated_calls, 0U);
-  EXPECT_EQ(jittered.diagnostics.scheduler.skipped_ticks, 0U);
+  double sum = 0.0;
+  std::size_t steps = 0;
+  EstimateSummary summary;
+  static_cast<void>(replay_log(source, sink, nullptr, est::Calibration<float>{}, hal::ReplayOptions{}, {},
+                               disturbances, [&](std::int64_t, const fw::Ecu& ecu) {
+                                 summary.final = ecu.estimator().output().mu_peak;
+                                 sum += static_cast<double>(summary.final);
+                                 ++steps;
+                               }));
+  summary.mean = steps == 0 ? 0.0F : static_cast<float>(sum / static_cast<double>(steps));
+  return summary;
+}
+
+// Ticks up to the largest lateness mu_ecu --tick-jitter accepts, 999 us: each tick runs on its own grid
+// point and takes the frames stamped up to it, so the ECU sends the same frames with the same content as
+// on time (with the nearest grid point and the clock's time, 900 us moved this log's estimate by 0.04
+// and ran some ticks twice).
+TEST_F(ReplayPipeline, LateTicksSendTheFramesOfOnTimeTicks) {
+  for (const std::uint32_t seed : {7U, 8U}) {
+    hal::MemoryByteSource source(log_->data(), log_->size());
+    hal::test::StringSink sink;
+    const ReplaySummary late = replay_log(source, sink, nullptr, est::Calibration<float>{},
+                                          hal::ReplayOptions{}, {}, TickDisturbances{999, 0, seed});
+    EXPECT_EQ(late.diagnostics.scheduler.repeated_calls, 0U);
+    EXPECT_EQ(late.diagnostics.scheduler.skipped_ticks, 0U);
+    EXPECT_TRUE(frames_of(sink.text) == frames_of(*output_)) << "seed " << seed;
+  }
+}
+
+// One tick in a hundred lost (a missed wake-up; the estimator step due in it is skipped and the next one
+// spans 20 ms), with and without late ticks: the estimate stays within 0.01 of the undisturbed replay, at
+// the end and on average over the log.
+TEST_F(ReplayPipeline, LostTicksMoveTheEstimateByLessThanOneHundredth) {
+  const EstimateSummary plain = replay_estimate(*log_, TickDisturbances{});
+  ASSERT_GT(plain.mean, 0.1F);
+  for (const TickDisturbances& disturbances : {TickDisturbances{0, 1, 7}, TickDisturbances{900, 1, 8}}) {
+    const EstimateSummary disturbed = replay_estimate(*log_, disturbances);
+    EXPECT_NEAR(disturbed.final, plain.final, 0.01F) << disturbances.max_late_us;
+    EXPECT_NEAR(disturbed.mean, plain.mean, 0.01F) << disturbances.max_late_us;
+  }
 }
 
 // The scenario twice in one file, the second copy 1.7e9 s later (a logger that set its clock between two
@@ -173,7 +220,7 @@ TEST_F(ReplayPipeline, ALogWithAnEpochSizedGapIsReplayedInBoundedTime) {
     const ReplaySummary summary = replay_log(
         source, sink, nullptr, est::Calibration<float>{}, hal::ReplayOptions{},
         [&](std::int64_t, const fw::EcuDiagnostics&, const hal::ReplayPort&) { ++statuses; },
-        TickJitter{jitter_us, 3});
+        TickDisturbances{jitter_us, 0, 3});
     EXPECT_EQ(summary.port.discontinuities, 1U) << jitter_us;
     EXPECT_EQ(summary.port.frames_delivered, 2U * summary_.port.frames_delivered) << jitter_us;
     EXPECT_LE(summary.ticks, 2U * summary_.ticks + 2U) << jitter_us;
@@ -194,8 +241,8 @@ TEST_F(ReplayPipeline, TraceHasOneRowPerEstimatorStepOnItsCycle) {
   hal::MemoryByteSource source(log_->data(), log_->size());
   hal::test::StringSink sink;
   const ReplaySummary summary =
-      replay_log(source, sink, nullptr, est::Calibration<float>{}, hal::ReplayOptions{}, {}, TickJitter{},
-                 [&](std::int64_t now_us, const fw::Ecu& ecu) {
+      replay_log(source, sink, nullptr, est::Calibration<float>{}, hal::ReplayOptions{}, {},
+                 TickDisturbances{}, [&](std::int64_t now_us, const fw::Ecu& ecu) {
                    times.push_back(now_us);
                    written = written && trace.write_step(now_us, ecu.estimator());
                  });
