@@ -38,7 +38,7 @@ function(mu_dbc_codec target)
   target_link_libraries(${target} INTERFACE mu_can_bits)
 endfunction()
 
-# The ECU's own contract (can_matrix.md).
+# The ECU's own contract (docs/can_interface.md).
 mu_dbc_codec(mu_ecu_codec DBC ${CMAKE_CURRENT_SOURCE_DIR}/mu_ecu.dbc NAMESPACE mu::can HEADER mu_ecu_dbc.hpp)
 
 # Host tool: decode a candump log against the contract.

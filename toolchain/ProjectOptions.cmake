@@ -28,7 +28,7 @@ if(MU_SANITIZE)
   add_compile_definitions(MU_SANITIZED_BUILD)
 endif()
 
-# Eigen: fixed-size types only; the same alignment choice in every translation unit (ecosystem.md 4.4).
+# Eigen: fixed-size types only; the same alignment choice in every translation unit (docs/background.md 5.1).
 macro(mu_find_eigen)
   add_library(mu_eigen INTERFACE)
   if(CMAKE_CROSSCOMPILING)

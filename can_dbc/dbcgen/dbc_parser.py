@@ -1,4 +1,4 @@
-"""Recursive-descent parser for the DBC sections the generator uses (ecosystem.md 1.1).
+"""Recursive-descent parser for the DBC sections the generator uses (docs/background.md 2.1).
 
 Statements that refer to messages or signals (CM_, BA_, VAL_, SIG_VALTYPE_, BO_TX_BU_,
 SG_MUL_VAL_) are collected as references and resolved by dbc_references once the whole file

@@ -1,7 +1,7 @@
 """Checks that a parsed database describes frames a codec can be generated for.
 
 Positions are compared in network bit numbering (MSB of byte 0 first), where both Intel and
-Motorola signals are contiguous runs (ecosystem.md 1.2).
+Motorola signals are contiguous runs (docs/background.md 2.2).
 """
 
 from __future__ import annotations

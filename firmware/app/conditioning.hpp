@@ -1,5 +1,5 @@
 #pragma once
-// Raw integers to SI units in the estimator's body axes (design.md data flow): the only place where the
+// Raw integers to SI units in the estimator's body axes (docs/architecture.md 2): the only place where the
 // ECU scales input signals. A signal that is not usable stays invalid with value 0; it is never scaled.
 
 #include "app/rx_inputs.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // The ECU application: a 1 ms cyclic executive that drains the CAN receive queue every tick, runs the
 // estimator every 10 ms on the conditioned inputs, and publishes the five output frames at their cycles
-// (can_matrix.md). All state is inside the object (no heap), so the target keeps it as one static object.
+// (docs/can_interface.md 2.2). All state is inside the object (no heap): one static object on the target.
 //
 //   port -> RxInputs (E2E, deadlines, SNA/qualifier/range) -> condition() -> MuEstimator<float>::step
 //        -> published_from() (the README "Degraded modes" table) -> Publisher (codec, E2E) -> port

@@ -1,6 +1,7 @@
 #pragma once
-// The transmit side: the five output frames of can_matrix.md, encoded with the generated codec (rounding
-// and saturation are the codec's), protected with one E2E P1 sender per frame, handed to the CAN port.
+// The transmit side: the five output frames of docs/can_interface.md 6, encoded with the generated
+// codec (rounding and saturation are the codec's), protected with one E2E P1 sender per frame,
+// handed to the CAN port.
 //
 // A full TX queue (TxResult::kOverrun) drops the frame and is counted; nothing is queued or retried, so
 // the next cycle sends the newest value (latest value wins). The E2E counter has advanced for the dropped

@@ -1,7 +1,7 @@
 #pragma once
-// Signal-level checks of the accepted input frames (can_matrix.md "Quality and signal-not-available
-// codes", ecosystem.md 3.2 decode rule): SNA first, then the quality bits, then the range, and only then
-// may a value be scaled. The result keeps the raw integers; conditioning scales the usable ones.
+// Signal-level checks of the accepted input frames (docs/can_interface.md 4, the decode rule of
+// docs/background.md 4.1): SNA first, then the quality bits, then the range, and only then may a value be
+// scaled. The result keeps the raw integers; conditioning scales the usable ones.
 //
 // Only the signals the ECU uses are checked, so MUE_Rx_* = 3 means "something this ECU needs is
 // unusable" (SAS_Speed and INS_Vx are not used).

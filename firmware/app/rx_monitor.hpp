@@ -1,5 +1,5 @@
 #pragma once
-// Reception monitoring of one input frame (can_matrix.md "E2E protection", ecosystem.md 3.2, lessons.md 2.3):
+// Reception monitoring of one input frame (docs/can_interface.md 3 and 7, docs/background.md 4.1 and 8.3):
 // the E2E Profile 1 check, the deadline monitoring (timeout after 5 cycles without an accepted frame,
 // first-reception timeout 200 ms after start), and the frame-level code that MUE_Rx_* reports.
 //
@@ -17,7 +17,7 @@
 
 namespace mu::fw {
 
-// The codes of MUE_Rx_* (can_matrix.md).
+// The codes of MUE_Rx_* (docs/can_interface.md 6.4).
 enum class RxCode : std::uint8_t { kOk = 0, kTimeout = 1, kE2eError = 2, kInvalidContent = 3 };
 
 struct RxCounters {

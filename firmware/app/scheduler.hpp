@@ -1,5 +1,5 @@
 #pragma once
-// Time-triggered cyclic executive on a 1 ms tick (ecosystem.md 4.7).
+// Time-triggered cyclic executive on a 1 ms tick (docs/background.md 5.3).
 //
 // The tick number comes from the release time the caller gives, not from the number of calls: tick n is
 // released n whole milliseconds after the first call's release. A call that finds the release several
@@ -12,7 +12,7 @@
 // (the real-time loops, the replay driver) passes it with the clock time; then a tick up to one whole
 // period late still runs as its own tick.
 //
-// Timing faults, each counted (lessons.md 2.4):
+// Timing faults, each counted (docs/background.md 8.4):
 //   tick overrun   the tick's tasks took longer than one tick (the next tick would have fired while busy);
 //   deadline miss  a task completed later than its deadline after its nominal release (release lateness
 //                  from the clock plus execution time from the cycle counter);

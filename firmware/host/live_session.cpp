@@ -55,7 +55,7 @@ constexpr hal::socketcan::RxId rx_id() {
   return hal::socketcan::RxId{Message::kFrameId, Message::kIsExtended};
 }
 
-// The six input frames of can_matrix.md: nothing else reaches the ECU's socket.
+// The six input frames of docs/can_interface.md 2.1: nothing else reaches the ECU's socket.
 constexpr std::array<hal::socketcan::RxId, 6> kInputIds = {
     rx_id<can::ESC_WheelSpeeds_F>(), rx_id<can::ESC_WheelSpeeds_R>(), rx_id<can::ESC_VehicleDynamics>(),
     rx_id<can::SAS_SteeringWheel>(), rx_id<can::PT_WheelTorques>(),   rx_id<can::INS_Velocity>()};

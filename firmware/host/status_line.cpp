@@ -9,7 +9,7 @@
 namespace mu::host {
 namespace {
 
-// can_matrix.md's short names of the input frames, in fw::InputFrame order.
+// The input frames' short names of MUE_Rx_* (docs/can_interface.md 6.4), in fw::InputFrame order.
 constexpr std::array<const char*, fw::kInputFrameCount> kInputNames = {"WhlF", "WhlR", "VDY",
                                                                        "SAS",  "PT",   "INS"};
 

@@ -34,8 +34,8 @@ namespace {
 
 using Handler = void (*)();
 
-// MPS2 external interrupts in use: UART0 RX = IRQ 0, UART0 TX = IRQ 1, timer 1 = IRQ 9 (ecosystem.md 7.2).
-// The table runs to the last one used; an interrupt beyond it is never enabled.
+// MPS2 external interrupts in use: UART0 RX = IRQ 0, UART0 TX = IRQ 1, timer 1 = IRQ 9
+// (docs/background.md 7.1). The table runs to the last one used; an interrupt beyond it is never enabled.
 constexpr unsigned kExternalInterrupts = 10;
 
 struct VectorTable {

@@ -3,7 +3,7 @@
 namespace mu::hal {
 namespace {
 
-// Replies of slcanpty (ecosystem.md section 5), so host tools see a familiar adapter.
+// Replies of slcanpty (docs/background.md section 6), so host tools see a familiar adapter.
 constexpr char kVersionReply[] = "V1013\r";
 constexpr char kDetailedVersionReply[] = "v1014\r";
 constexpr char kSerialNumberReply[] = "N4242\r";

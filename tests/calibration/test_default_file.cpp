@@ -1,5 +1,5 @@
 // firmware/calibration/c_class_default.json is exactly what the compiled-in defaults dump to, so the file
-// cannot drift from Calibration<Scalar>{}; and it says, with units, what method.md section 5 says.
+// cannot drift from Calibration<Scalar>{}; and it says, with units, what docs/method.md section 5 says.
 
 #include <gtest/gtest.h>
 
@@ -46,7 +46,7 @@ TEST(calibration, DefaultFileLoadsToDefaultsDouble) { expect_default_file_loads_
 
 TEST(calibration, DefaultFileLoadsToDefaultsFloat) { expect_default_file_loads_to_defaults<float>(); }
 
-// Read with plain nlohmann, not the loader: the layout and a sample of values from method.md section 5.
+// Read with plain nlohmann, not the loader: the layout and a sample of values from docs/method.md section 5.
 TEST(calibration, DefaultFileNamesEveryValueWithItsUnit) {
   const nlohmann::ordered_json file = nlohmann::ordered_json::parse(read_default_file());
   std::string sections;
@@ -68,7 +68,7 @@ TEST(calibration, DefaultFileNamesEveryValueWithItsUnit) {
   EXPECT_EQ(file["motion"]["accel_offset_drift"], physical(0.003, "m/s^2/sqrt(s)"));
   EXPECT_EQ(file["tyre"]["set"], "pacejka2006");
   EXPECT_EQ(file["tyre"]["normaliser"], "mf_own_peak");
-  // The six typical roads of the paper, without dry cobblestone (method.md 1.3).
+  // The six typical roads of the paper, without dry cobblestone (docs/method.md 1.3).
   EXPECT_EQ(file["roads"]["typical"], nlohmann::ordered_json::parse(
                                           R"(["dry_asphalt", "dry_concrete", "wet_asphalt", "wet_cobblestone",
                                               "snow", "ice"])"));

@@ -10,7 +10,7 @@ function(mu_dbc_gtest name)
   gtest_discover_tests(${name} TEST_PREFIX "dbc." DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600)
 endfunction()
 
-# Codecs of the hand-written DBCs (cantools vectors, ecosystem.md 1.7, plus a grammar tour).
+# Codecs of the hand-written DBCs (cantools vectors, docs/background.md 2.4, plus a grammar tour).
 set(dbc_dir ${CMAKE_CURRENT_SOURCE_DIR}/dbc)
 mu_dbc_codec(dbc_motohawk_codec DBC ${dbc_dir}/motohawk.dbc NAMESPACE mu::dbc_test::motohawk HEADER motohawk.hpp)
 mu_dbc_codec(dbc_padding_codec DBC ${dbc_dir}/padding_bit_order.dbc NAMESPACE mu::dbc_test::padding

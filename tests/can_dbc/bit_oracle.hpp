@@ -1,7 +1,7 @@
 #pragma once
 // Bit-by-bit reference for DBC signal placement, independent of mu::dbc::insert_bits/extract_bits:
 // it walks the signal one bit at a time, Motorola by the sawtooth rule of dbcppp's easy_decode
-// (ecosystem.md 1.2: from bit 0 of a byte jump to bit 7 of the next, else go one bit down).
+// (docs/background.md 2.2: from bit 0 of a byte jump to bit 7 of the next, else go one bit down).
 
 #include <array>
 #include <cstdint>

@@ -1,5 +1,5 @@
 // Property test of mu::dbc::insert_bits / extract_bits / sign_extend against the bit-by-bit
-// oracle in bit_oracle.hpp (the strategy of dbcppp's DecodingTest, ecosystem.md 1.4): random
+// oracle in bit_oracle.hpp (the strategy of dbcppp's DecodingTest, docs/background.md 2.3): random
 // placements in payloads of 1..64 bytes, both byte orders, every length 1..64.
 
 #include <gtest/gtest.h>
@@ -121,7 +121,7 @@ TEST(DbcBits, OutOfContractLengthsDoNothing) {
   EXPECT_EQ(mu::dbc::sign_extend(1u, 0), 0);
 }
 
-// The primitive works at compile time (motohawk vector of ecosystem.md 1.7: Temperature 0|12@0- = 55).
+// The primitive works at compile time (motohawk vector of docs/background.md 2.4: Temperature 0|12@0- = 55).
 constexpr std::array<std::uint8_t, 8> motohawk_temperature() {
   std::array<std::uint8_t, 8> bytes{};
   mu::dbc::insert_bits(bytes.data(), 0, 12, ByteOrder::kMotorola, 55u);

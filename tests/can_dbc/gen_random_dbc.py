@@ -4,7 +4,7 @@
 The layout table is this script's own record of where it put each signal; the round-trip test
 packs through the generated codec and compares with the bit-by-bit oracle placed by this table,
 so a generator that misreads a start bit, byte order or sign fails. Signals are placed with the
-sawtooth walk (ecosystem.md 1.2), not with the generator's network-bit formula.
+sawtooth walk (docs/background.md 2.2), not with the generator's network-bit formula.
 """
 
 from __future__ import annotations

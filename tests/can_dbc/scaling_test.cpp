@@ -81,7 +81,8 @@ TEST(DbcScaling, FloatSignalHelpers) {
   EXPECT_TRUE(mu::dbc::is_finite_within(300.0, false, 0.0, 0.0));
   EXPECT_FALSE(mu::dbc::is_finite_within(kInf, false, 0.0, 0.0));
   EXPECT_FALSE(mu::dbc::is_finite_within(kNan, false, 0.0, 0.0));
-  EXPECT_EQ(mu::dbc::bit_cast<std::uint32_t>(129.5f), 0x43018000u);  // ecosystem.md 1.7 floating_point vector
+  // The floating_point vector of docs/background.md 2.4.
+  EXPECT_EQ(mu::dbc::bit_cast<std::uint32_t>(129.5f), 0x43018000u);
   EXPECT_EQ(mu::dbc::bit_cast<std::uint64_t>(-129.448), 0xC0602E5604189375u);
 }
 

@@ -118,7 +118,7 @@ class LayoutErrors(RefusalTestCase):
                             ' SG_ B : 12|1@1+ (1,0) [0|0] "" Other\n', "SG_ B", r"'B' overlaps signal 'A'")
 
     def test_adjacent_motorola_signals_do_not_overlap(self) -> None:
-        # Honda WHEEL_SPEEDS packing (ecosystem.md 1.2, pitfall 3): FL 7|15@0+, FR 8|15@0+.
+        # Honda WHEEL_SPEEDS packing (docs/background.md 2.2, the Honda pitfall): FL 7|15@0+, FR 8|15@0+.
         run = run_dbcgen((HEADER + 'BO_ 100 Msg: 8 ECU\n SG_ FL : 7|15@0+ (1,0) [0|0] "" Other\n'
                           ' SG_ FR : 8|15@0+ (1,0) [0|0] "" Other\n').encode())
         self.assertEqual(run.returncode, 0, run.stderr)

@@ -1,4 +1,4 @@
-// The byte vectors of ecosystem.md 1.7 (from cantools' own test suite, re-verified there with a
+// The byte vectors of docs/background.md 2.4 (from cantools' own test suite, re-verified there with a
 // bit-loop implementation) through codecs generated at build time from tests/can_dbc/dbc/*.dbc.
 
 #include <gtest/gtest.h>

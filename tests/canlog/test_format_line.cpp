@@ -1,5 +1,5 @@
-// format_line against hand-written candump -L lines (ecosystem.md section 2.1: "(%010llu.%06llu) ", upper
-// case).
+// format_line against hand-written candump -L lines (docs/background.md section 3.1: "(%010llu.%06llu) ",
+// upper case).
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Reading and writing logs must not touch the heap. This executable replaces the global allocation functions
-// with counting ones (ecosystem.md 4.5 pattern) and counts only inside the measured window.
+// with counting ones (docs/background.md 5.2 pattern) and counts only inside the measured window.
 
 #include <gtest/gtest.h>
 

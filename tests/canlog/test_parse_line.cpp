@@ -1,4 +1,5 @@
-// parse_line against hand-decoded lines: the examples of ecosystem.md section 2.1 (can-utils lib.c format).
+// parse_line against hand-decoded lines: the examples of docs/background.md section 3.1 (can-utils
+// lib.c format).
 
 #include <gtest/gtest.h>
 

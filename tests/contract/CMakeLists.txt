@@ -1,5 +1,6 @@
-# Contract tests: the DBC against can_matrix.md, the generated codec against the independent conformance
-# vectors, and the E2E Profile 1 library. Data copies live in data/ so the project tests without ../shared.
+# Contract tests: the DBC against the matrix page data/can_matrix.md, the generated codec against the
+# independent conformance vectors, and the E2E Profile 1 library. Data copies live in data/ so the project
+# tests without the customer's originals.
 
 set(MU_CONTRACT_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 

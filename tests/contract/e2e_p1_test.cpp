@@ -1,4 +1,4 @@
-// E2E Profile 1 (can_matrix.md "E2E protection") against published check values and an independent
+// E2E Profile 1 (docs/can_interface.md 3) against published check values and an independent
 // long-division CRC, and the receiver rules of the matrix, one status at a time.
 
 #include <gtest/gtest.h>
@@ -116,7 +116,7 @@ TEST(E2eCrc, P1CrcCoversDataIdLowHighThenBytesOneToEnd) {
 }
 
 // ---- Published Profile 1 vectors (DataID 0x0123, 8 zero bytes; e2e package tests/test_p01.py,
-// ecosystem.md 3.3) ----
+// docs/background.md 4.2) ----
 
 constexpr Frame protected_zero_frame(std::uint8_t counter) {
   Frame payload{};

@@ -241,7 +241,7 @@ TEST(ContractVectors, EveryRowDecodesToItsValues) {
 TEST(ContractVectors, EveryRowPassesTheE2eCheck) {
   for (const auto& row : vectors()) {
     SCOPED_TRACE(describe(row));
-    // DataID = CAN identifier (can_matrix.md), taken from the row, not from the generated code.
+    // DataID = CAN identifier (docs/can_interface.md 3), taken from the row, not from the generated code.
     const auto data_id = static_cast<std::uint16_t>(row.can_id);
     EXPECT_EQ(row.payload[0], mu::e2e::p1_crc(data_id, row.payload.data(), row.payload.size()));
     EXPECT_EQ(mu::e2e::p1_counter(row.payload.data()), row.counter);
@@ -273,8 +273,9 @@ void expect_saturation_avoids_sna() {
   }
 }
 
-// can_matrix.md: "Encoding rounds to nearest and saturates to the valid raw range; the SNA code is never
-// produced by saturation", and the DBC's [min|max] is exactly the valid range, so both ends are encodable.
+// The matrix page (docs/can_interface.md 1): "Encoding rounds to nearest and saturates to the valid raw
+// range; the SNA code is never produced by saturation", and the DBC's [min|max] is exactly the valid range,
+// so both ends are encodable.
 TEST(ContractCodec, SaturationStaysInTheValidRangeAndNeverGivesSna) {
   mu::can::for_each_message([](auto message) {
     using M = decltype(message);
@@ -310,7 +311,8 @@ TEST(ContractCodec, InitialValuesAreSnaWhereThereIsOne) {
   });
 }
 
-// Frame metadata of the generated code against the tables of can_matrix.md, typed in from the page.
+// Frame metadata of the generated code against the tables of the matrix page (docs/can_interface.md 2), typed
+// in from the page.
 TEST(ContractVectors, GeneratedFrameMetadataMatchesTheMatrix) {
   struct Expected {
     std::uint32_t id;

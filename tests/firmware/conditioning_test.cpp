@@ -1,4 +1,5 @@
-// Raw integers to SI units, checked against hand-computed values from the scalings of can_matrix.md.
+// Raw integers to SI units, checked against hand-computed values from the scalings of
+// docs/can_interface.md 5.
 
 #include "app/conditioning.hpp"
 

@@ -22,7 +22,7 @@ hal::CanFrame make_frame(const typename Message::Raw& raw, std::uint8_t counter)
   return frame;
 }
 
-// Physical inputs, in the units of can_matrix.md.
+// Physical inputs, in the units of docs/can_interface.md 5.
 struct VehicleSignals {
   std::array<double, 4> wheel_speed_kmh{72.0, 72.0, 72.0, 72.0};  // FL, FR, RL, RR
   std::array<std::uint8_t, 4> wheel_direction{1, 1, 1, 1};        // 1 forward

@@ -1,5 +1,6 @@
-// The signal rules of can_matrix.md on decoded frames: SNA codes, Qf < 3, QBit 0, SAS_Calibrated 0 and a
-// direction SNA each make exactly their signal unusable, and never the neighbouring one.
+// The signal rules of docs/can_interface.md 4 and 5 on decoded frames: SNA codes, Qf < 3, QBit 0,
+// SAS_Calibrated 0 and a direction SNA each make exactly their signal unusable, and never the
+// neighbouring one.
 
 #include "app/rx_content.hpp"
 

@@ -1,6 +1,6 @@
-// Every receiver rule of can_matrix.md on one monitor: timeout after 5 cycles, first reception within
-// 200 ms, CRC, repeated / jumping / invalid counters, length, content, recovery, and the code that
-// MUE_Diagnostics reports.
+// Every receiver rule of docs/can_interface.md 3 and 7 on one monitor: timeout after 5 cycles, first
+// reception within 200 ms, CRC, repeated / jumping / invalid counters, length, content, recovery, and the
+// code that MUE_Diagnostics reports.
 
 #include "app/rx_monitor.hpp"
 

@@ -1,6 +1,6 @@
 // The offline pipeline (candump log -> ReplayPort -> Ecu -> output log) on a simulator scenario log
 // (MU_SCENARIO_LOG): deterministic, every input delivered, outputs stamped on the millisecond grid of
-// virtual time at the cycles of can_matrix.md, a status once per second of log time.
+// virtual time at the cycles of docs/can_interface.md 2.2, a status once per second of log time.
 
 #include <gtest/gtest.h>
 
@@ -116,7 +116,7 @@ TEST_F(ReplayPipeline, OutputsAreStampedOnTheVirtualMillisecondGridAtTheirCycles
     EXPECT_STREQ(record.interface.data(), "can0");
     times[record.frame.id].push_back(record.time_us);
   }
-  // Cycle times of can_matrix.md, "Outputs".
+  // Cycle times of docs/can_interface.md 2.2.
   const std::map<std::uint32_t, std::int64_t> cycle_us = {
       {0x300, 10000}, {0x301, 20000}, {0x302, 20000}, {0x303, 20000}, {0x310, 100000}};
   ASSERT_EQ(times.size(), cycle_us.size());

@@ -1,6 +1,6 @@
-// slcan codec: the example lines of ecosystem.md section 5 (and 7.4) in both directions, every rejection
-// reason, commands, timestamps, the line assembler, and two properties: format-then-parse gives back
-// any classical frame, and no line, however mangled, parses into a frame slcan cannot carry or into a
+// slcan codec: the example lines of docs/background.md section 6 (and 7.2) in both directions, every
+// rejection reason, commands, timestamps, the line assembler, and two properties: format-then-parse gives
+// back any classical frame, and no line, however mangled, parses into a frame slcan cannot carry or into a
 // frame that is not what the line says.
 
 #include <gtest/gtest.h>
@@ -47,7 +47,7 @@ TEST(hal, SlcanFormatsTheDocumentedExampleLines) {
   EXPECT_EQ(format(make_frame(0x12ABCDEF, {0xAA, 0x55}, CanFrame::kExtended)), "T12ABCDEF2AA55\r");
   EXPECT_EQ(format(rtr(0x123, 0)), "r1230\r");
   EXPECT_EQ(format(make_frame(0x1F0, {0xC0, 0x06, 0xE0, 0x00, 0x00, 0x00, 0x00, 0x00})),
-            "t1F08C006E00000000000\r");  // ecosystem.md 7.4
+            "t1F08C006E00000000000\r");  // docs/background.md 7.2
 }
 
 TEST(hal, SlcanParsesTheDocumentedExampleLines) {

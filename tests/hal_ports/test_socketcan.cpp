@@ -34,7 +34,7 @@ bool kernel_accepts(const can_filter& filter, canid_t received) {
 
 TEST(hal, ExactStandardFilterIsTheDocumentedOne) {
   const can_filter filter = socketcan::exact_filter(RxId{0x123, false});
-  // candump's "123:C00007FF": only the 11-bit data frame 0x123 (ecosystem.md 2.2).
+  // candump's "123:C00007FF": only the 11-bit data frame 0x123 (docs/background.md 3.2).
   EXPECT_EQ(filter.can_id, 0x123U);
   EXPECT_EQ(filter.can_mask, 0xC00007FFU);
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Host side of the vcan HIL: takes the candump capture out of the guest's serial console and checks it.
 
-  * every output frame of can_matrix.md is on the bus at its cycle, within the jitter bound;
+  * every output frame of docs/can_interface.md 2.2 is on the bus at its cycle, within the jitter bound;
   * every output frame passes E2E (CRC and a counter that advances by one: nothing lost or repeated);
   * each injected bad frame shows in the next MUE_Diagnostics frames with its code (wrong CRC and stale
     counter: E2E error, SNA: invalid content), while the inputs read OK before the first injection;
@@ -192,7 +192,7 @@ def check_against_offline(live, offline_runs):
                  "" if not mismatches else "; differ (s, live, offline): %s" % mismatches[:6]))
 
 
-# An identifier outside can_matrix.md, which the ECU ignores: it only starts the offline clock.
+# An identifier outside docs/can_interface.md 2, which the ECU ignores: it only starts the offline clock.
 START_MARKER_ID = 0x7FF
 
 

@@ -20,7 +20,7 @@ for module in can can-raw can-dev vcan; do
   insmod /lib/modules/$module.ko || fail "insmod $module"
 done
 ip link add dev vcan0 type vcan || fail "ip link add dev vcan0 type vcan"
-# busybox ip has no txqueuelen; canplayer sends due frames back to back (ecosystem.md 2.2).
+# busybox ip has no txqueuelen; canplayer sends due frames back to back (docs/background.md 3.2).
 ifconfig vcan0 txqueuelen 1000 || fail "ifconfig vcan0 txqueuelen"
 ip link set up vcan0 || fail "ip link set up vcan0"
 echo "HIL: kernel $(uname -r), vcan0 up"

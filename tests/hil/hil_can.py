@@ -1,6 +1,6 @@
-"""CAN helpers of the vcan HIL, written from can_matrix.md alone (not from the C++ codec), so that the
-host-side checks are an independent reading of the contract: candump log lines, E2E Profile 1, and the
-few signals of the output frames the checks need."""
+"""CAN helpers of the vcan HIL, written from the contract page alone (docs/can_interface.md), not from the
+C++ codec, so that the host-side checks are an independent reading of the contract: candump log lines,
+E2E Profile 1, and the few signals of the output frames the checks need."""
 
 import re
 
@@ -37,7 +37,7 @@ def read_log(path):
         return [frame for frame in map(parse_line, log) if frame is not None]
 
 
-# E2E Profile 1 as can_matrix.md fixes it: CRC-8 poly 0x1D, init 0, no reflection, xor-out 0, over
+# E2E Profile 1 as docs/can_interface.md 3 fixes it: CRC-8 poly 0x1D, init 0, no reflection, xor-out 0, over
 # [DataID low, DataID high, payload bytes 1..7]; DataID = CAN ID; counter in byte 1 bits 0..3, 0..14.
 def crc8_1d(data, crc=0):
     for byte in data:
@@ -63,7 +63,8 @@ def with_counter_and_crc(can_id, data, new_counter):
 
 
 def self_test():
-    """The published check values of can_matrix.md: a wrong CRC here would make every check meaningless."""
+    """The published check values of docs/can_interface.md 3: a wrong CRC here would make every check
+    meaningless."""
     assert crc8_1d(b"123456789") == 0x37
     assert e2e_crc(0x0123, bytes(8)) == 0xCC
     assert e2e_crc(0x0123, bytes([0, 1, 0, 0, 0, 0, 0, 0])) == 0x91
@@ -75,7 +76,7 @@ def intel_unsigned(data, start, length):
     return (value >> start) & ((1 << length) - 1)
 
 
-# Output frames (can_matrix.md "Outputs") and their cycle times in microseconds.
+# Output frames (docs/can_interface.md 2.2) and their cycle times in microseconds.
 ROAD_FRICTION, WHEEL_MU_LONG, WHEEL_MU_LAT, OPTIMAL_UTILIZATION, DIAGNOSTICS = 0x300, 0x301, 0x302, 0x303, 0x310
 OUTPUT_CYCLES_US = {ROAD_FRICTION: 10000, WHEEL_MU_LONG: 20000, WHEEL_MU_LAT: 20000, OPTIMAL_UTILIZATION: 20000,
                     DIAGNOSTICS: 100000}

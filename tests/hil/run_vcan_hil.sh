@@ -96,7 +96,7 @@ cp "$busybox_path" "$root/bin/busybox"
 ln -s busybox "$root/bin/sh"  # for /init's #! line; /init installs the other applets
 for tool in candump canplayer cansend; do
   cp "$(command -v $tool)" "$root/bin/"
-  # can-utils need only the C library and the loader (ecosystem.md 0); keep each at its absolute path.
+  # can-utils need only the C library and the loader (docs/background.md 1.1); keep each at its absolute path.
   for library in $(ldd "$(command -v $tool)" | awk '/=> \// {print $3} /^\t\/lib/ {print $1}'); do
     mkdir -p "$root$(dirname "$library")"
     cp -L "$library" "$root$library"

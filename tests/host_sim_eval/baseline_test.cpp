@@ -34,7 +34,7 @@ TEST(PeakScaledTyre, PeakAtTheNominalLoadIsMu) {
 }
 
 TEST(PeakScaledTyre, SlipStiffnessDoesNotMoveWithMu) {
-  // The defining property of LMUX/LMUY scaling (method.md 4.4): B = K / (C D) keeps the slope K at the
+  // The defining property of LMUX/LMUY scaling (docs/method.md 4.4): B = K / (C D) keeps the slope K at the
   // curve's origin, which the horizontal shift S_Hx = PHX1 (at the nominal load) puts at kappa = -PHX1.
   const PeakScaledTyre<double> tyre;
   const double origin = -est::pacejka2006_205_60r15<double>().phx1;

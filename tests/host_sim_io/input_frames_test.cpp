@@ -1,5 +1,5 @@
-// Input frame encoding: layouts and scalings checked bit by bit against can_matrix.md (hand-derived byte
-// positions, not the codec), the E2E protection against an own CRC-8 and the project's P1 receiver, and
+// Input frame encoding: layouts and scalings checked bit by bit against docs/can_interface.md 5 (hand-derived
+// byte positions, not the codec), the E2E protection against an own CRC-8 and the project's P1 receiver, and
 // every content and protection fault the encoder can be asked for.
 
 #include "sensors/input_frames.hpp"
@@ -17,7 +17,7 @@ namespace mu::sim {
 namespace {
 
 // CRC-8, polynomial 0x1D, init 0, no reflection, no final XOR, over [DataID lo, DataID hi, bytes 1..7]
-// (can_matrix.md, "E2E protection").
+// (docs/can_interface.md 3).
 std::uint8_t reference_crc(std::uint16_t data_id, const hal::CanFrame& frame) {
   std::vector<std::uint8_t> bytes = {static_cast<std::uint8_t>(data_id & 0xFFU),
                                      static_cast<std::uint8_t>(data_id >> 8U)};

@@ -1,7 +1,7 @@
 // Whole runs of the simulator, checked from the outside: the candump log is read back with mu::canlog,
-// decoded with the generated codec and checked with the E2E rules of can_matrix.md, against the fault CSV
-// and the truth CSV. Determinism, every fault kind, quantisation, wheel speeds against the truth, the
-// optional frames, the truth CSV format and the run time of the 10-minute cruise.
+// decoded with the generated codec and checked with the E2E rules of docs/can_interface.md 3, against the
+// fault CSV and the truth CSV. Determinism, every fault kind, quantisation, wheel speeds against the truth,
+// the optional frames, the truth CSV format and the run time of the 10-minute cruise.
 
 #include "scenario/run.hpp"
 
@@ -45,7 +45,7 @@ RunText run_text(const Scenario& scenario, const RunOptions& options = {}) {
   return {log.text, truth.text, faults.text};
 }
 
-// can_matrix.md timing of the defaults in SensorConfig: send offset, fixed bus delay, jitter.
+// docs/can_interface.md 2.1 timing of the defaults in SensorConfig: send offset, fixed bus delay, jitter.
 constexpr std::int64_t kJitterUs = 200;
 std::int64_t send_offset_us(std::uint32_t id) {
   switch (id) {

@@ -153,8 +153,8 @@ TEST(plant, AbsBrakingDecelerationIsMuGOnEachTypicalRoad) {
   }
 }
 
-// Published Pacejka (2006) Table A3.1 coefficients, typed in here from method.md 4.4 so that the expected
-// free-rolling slip does not come from the code under test.
+// Published Pacejka (2006) Table A3.1 coefficients, typed in here from docs/method.md 4.4 so that the
+// expected free-rolling slip does not come from the code under test.
 struct Mf2006Longitudinal {
   double fnomin = 4000.0;
   double pdx1 = 1.210, pdx2 = -0.037;

@@ -1,5 +1,5 @@
 // Road map lookups and the three road modes' force laws, against published numbers: the Pacejka (2006)
-// Table A3.1 properties of method.md 4.4 and the Burckhardt table of method.md 1.3, typed in here.
+// Table A3.1 properties of docs/method.md 4.4 and the Burckhardt table of docs/method.md 1.3, typed in here.
 
 #include <gtest/gtest.h>
 
@@ -47,7 +47,7 @@ TEST(plant, RoadMapRejectsInvalidSegments) {
   EXPECT_EQ(road.surface_count(), 1U);
 }
 
-// Peaks of the paper's six roads: 1.17, 1.09, 0.80, 0.38, 0.19, 0.05 (method.md 1.3).
+// Peaks of the paper's six roads: 1.17, 1.09, 0.80, 0.38, 0.19, 0.05 (docs/method.md 1.3).
 TEST(plant, SegmentsWithoutAClassTakeTheNearestTypicalRoad) {
   EXPECT_EQ(nearest_typical_road(1.5), est::RoadId::kDryAsphalt);
   EXPECT_EQ(nearest_typical_road(1.12), est::RoadId::kDryConcrete);
@@ -81,7 +81,7 @@ SurfaceTyre tyre_on(double mu, RoadMode mode, est::RoadId road_class = est::Road
   return SurfaceTyre(PlantVehicleParams{}.tyre, RoadSurface{mu, road_class}, mode);
 }
 
-// Table A3.1 (method.md 4.4): lateral friction |PDY1 + PDY2 dfz| and, for ISO alpha > 0 (our alpha < 0),
+// Table A3.1 (docs/method.md 4.4): lateral friction |PDY1 + PDY2 dfz| and, for ISO alpha > 0 (our alpha < 0),
 // the positive-alpha peak |Fy|/Fz the [CHECK] table lists.
 struct LateralRow {
   double fz;
@@ -111,7 +111,7 @@ TEST(plant, ConsistentModeIsTheReferenceTyreScaledToTheRoadPeak) {
 }
 
 // Mode (b): LMUX / LMUY move the peak at the nominal load to mu_road; the slip stiffnesses stay the
-// tyre's, K_x = 86 040 N and K_y = 46 009 N/rad at 4 kN (method.md 4.4 [CHECK]). The slopes are taken
+// tyre's, K_x = 86 040 N and K_y = 46 009 N/rad at 4 kN (docs/method.md 4.4 [CHECK]). The slopes are taken
 // where the MF's horizontal shifts put zero slip (kappa = 0.002, alpha = +0.003 rad in our sign).
 TEST(plant, LmuScaledModeMovesThePeakButNotTheSlipStiffness) {
   constexpr double kFz = 4000.0;
@@ -132,12 +132,12 @@ TEST(plant, LmuScaledModeMovesThePeakButNotTheSlipStiffness) {
   }
 }
 
-// Burckhardt (method.md 1.1, 1.3): mu(s) = c1 (1 - exp(-c2 s)) - c3 s, dry asphalt c = 1.2801, 23.99, 0.52,
-// peak at s* = ln(c1 c2 / c3) / c2.
+// Burckhardt (docs/method.md 1.1, 1.3): mu(s) = c1 (1 - exp(-c2 s)) - c3 s, dry asphalt c = 1.2801, 23.99,
+// 0.52, peak at s* = ln(c1 c2 / c3) / c2.
 double dry_asphalt(double s) { return 1.2801 * (1.0 - std::exp(-23.99 * s)) - 0.52 * s; }
 double dry_asphalt_peak() { return dry_asphalt(std::log(1.2801 * 23.99 / 0.52) / 23.99); }
 
-// Mode (c), the example of method.md 7.2: dry asphalt scaled to 0.85. Kiencke's braking slip is
+// Mode (c), the example of docs/method.md 7.2: dry asphalt scaled to 0.85. Kiencke's braking slip is
 // s_L = -kappa cos(alpha), the driving slip kappa / (1 + kappa).
 TEST(plant, KienckeModeFollowsTheScaledBurckhardtCurve) {
   constexpr double kMu = 0.85;
@@ -157,7 +157,7 @@ TEST(plant, KienckeModeFollowsTheScaledBurckhardtCurve) {
 }
 
 // The lateral slip is weighted so that the Kiencke tyre starts with the plant tyre's stiffness ratio,
-// K_y / K_x = 46 009 / 86 040 at 4 kN (method.md 4.4), instead of the isotropic curve's 1; the resultant
+// K_y / K_x = 46 009 / 86 040 at 4 kN (docs/method.md 4.4), instead of the isotropic curve's 1; the resultant
 // friction still peaks at mu_road, so the pure lateral peak is mu_road too.
 TEST(plant, KienckeModeRisesWithTheTyreStiffnessRatioAndPeaksAtMu) {
   constexpr double kMu = 0.6;

@@ -3,8 +3,9 @@
 
 Each cost line is "<tick> <timer counts of the tick> <timer counts of the estimator step, 0 if none>", the
 timer running at 25 MHz. Under QEMU -icount shift=0 an instruction takes 1 ns, so one count is 40
-instructions (ecosystem.md 7.5). A cycle is the 10 ms from one estimator tick to the next: every task of the
-ECU (reception drain every tick, the estimator, the five output frames, diagnostics) runs in it.
+instructions (docs/background.md 7.3). A cycle is the 10 ms from one estimator tick to the next: every
+task of the ECU (reception drain every tick, the estimator, the five output frames, diagnostics) runs in
+it.
 
 Prints the figures; --json writes them; --step-limit and --cycle-limit make the run fail above them.
 """

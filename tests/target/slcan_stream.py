@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Stream a candump log into an slcan adapter (the firmware under QEMU) over a Unix socket.
 
-The host side of ecosystem.md section 7.4: QEMU exposes the board's UART as an AF_UNIX stream socket
+The host side of docs/background.md section 7.2: QEMU exposes the board's UART as an AF_UNIX stream socket
 (-chardev socket,path=...,server=on), and the firmware plays the slcan adapter on it (section 5). This
 script
 
@@ -103,7 +103,7 @@ def _fraction_to_us(digits: str) -> int:
 
 
 def parse_candump_line(line: str) -> LogRecord:
-    """Classifies one candump log line (compact format, ecosystem.md section 2.1)."""
+    """Classifies one candump log line (compact format, docs/background.md section 3.1)."""
     text = line.strip()
     if not text.startswith("("):
         return LogRecord(RECORD_IGNORED)

@@ -1,5 +1,5 @@
-"""Tests of slcan_stream.py: its parsers and formatters against the examples of ecosystem.md sections 2.1
-and 5, and whole sessions against an in-process fake slcan adapter on a Unix socket.
+"""Tests of slcan_stream.py: its parsers and formatters against the examples of docs/background.md 3.1
+and 6, and whole sessions against an in-process fake slcan adapter on a Unix socket.
 
 Run: python3 -m unittest discover -s tests/target -p 'test_slcan_stream.py' -v
 """

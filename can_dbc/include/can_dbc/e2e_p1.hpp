@@ -1,5 +1,5 @@
 #pragma once
-// AUTOSAR E2E Profile 1 protection as can_matrix.md ("E2E protection") fixes it for every frame of this ECU:
+// AUTOSAR E2E Profile 1 protection as docs/can_interface.md 3 fixes it for every frame of this ECU:
 // DataIDMode BOTH, CRC in byte 0, 4-bit counter in the low nibble of byte 1, DataID = CAN identifier.
 // Header-only and allocation-free so the same code runs on the target, in the host tools and in tests.
 
@@ -10,7 +10,7 @@ namespace mu::e2e {
 
 // CRC-8, polynomial 0x1D, init 0x00, no reflection, final XOR 0x00 (the catalogue name is CRC-8/GSM-A;
 // check value 0x37 over "123456789"). Profile 1 is specified with the SAE-J1850 routine seeded 0xFF and a
-// final ^0xFF, which cancels to exactly these effective parameters (ecosystem.md 3.3).
+// final ^0xFF, which cancels to exactly these effective parameters (docs/background.md 4.2).
 //
 // Bitwise rather than table-driven: a frame covers at most 9 bytes, so the 8 shift/xor steps per byte cost
 // well under a microsecond per frame on a Cortex-M4, while a table costs 256 bytes of flash and a
@@ -121,8 +121,8 @@ constexpr const char* to_string(P1Status status) {
   return "Unknown";
 }
 
-// Receiver rules of can_matrix.md: length, then CRC, then counter. Rejected frames never move the reference
-// counter, so a burst of garbage cannot drag the sequence along with it.
+// Receiver rules of docs/can_interface.md 3: length, then CRC, then counter. Rejected frames never move the
+// reference counter, so a burst of garbage cannot drag the sequence along with it.
 class P1Receiver {
  public:
   constexpr explicit P1Receiver(std::uint16_t data_id, std::uint8_t max_delta = 3,

@@ -1,6 +1,6 @@
 #pragma once
 // Every vehicle, tyre and tuning parameter of the estimator in one struct, with units and defaults.
-// The defaults describe the C-class car of method.md section 5 on the Pacejka 2006 205/60R15 tyre; they
+// The defaults describe the C-class car of docs/method.md section 5 on the Pacejka 2006 205/60R15 tyre; they
 // are compiled into the target image, and the host can load a calibration file over them
 // (hal/calibration_json.hpp). validate() is the single place that decides whether a calibration is
 // usable, so the firmware can refuse a bad one before the estimator ever sees it.
@@ -18,8 +18,8 @@
 namespace mu::est {
 
 enum class TyreSet : std::uint8_t {
-  kPacejka2006 = 0,  // MF 5.2 / 2004, 205/60R15 91V, Pacejka (2006) Table A3.1 (method.md 4.4), default
-  kMf87 = 1,         // Bakker, Nyborg & Pacejka SAE 870421 a/b set (method.md 4.2)
+  kPacejka2006 = 0,  // MF 5.2 / 2004, 205/60R15 91V, Pacejka (2006) Table A3.1 (docs/method.md 4.4), default
+  kMf87 = 1,         // Bakker, Nyborg & Pacejka SAE 870421 a/b set (docs/method.md 4.2)
 };
 
 // Nominal load of both built-in sets [N]: FNOMIN of the 205/60R15 set; the SAE 870421 set is a
@@ -114,7 +114,7 @@ template <typename Scalar>
 constexpr PlausibleRange<Scalar> kWheelDiameterToWheelbaseRange = plausible<Scalar>(0.1L, 0.5L);
 // And timing.nominal_dt within [motion.dt_min, motion.dt_max] (validate()).
 
-// How equation (36) turns the per-wheel (mu_x, mu_y) into one mu_peak (method.md section 3).
+// How equation (36) turns the per-wheel (mu_x, mu_y) into one mu_peak (docs/method.md section 3).
 enum class FusionMode : std::uint8_t {
   kPeakAreaAtSlipAngle = 0,  // candidate A: reachable peak of the adjacent road at the current alpha
   kSlipWeighted = 1,         // candidate B: weights s_L^2 / s_res^2 and s_S^2 / s_res^2
@@ -132,17 +132,17 @@ enum class WheelCombination : std::uint8_t {
 
 template <typename Scalar>
 struct FilterTuning {
-  Scalar initial_mu = math::lit<Scalar>(0.5L);        // x0 of all 8 states [-] (method.md 6.2)
+  Scalar initial_mu = math::lit<Scalar>(0.5L);        // x0 of all 8 states [-] (docs/method.md 6.2)
   Scalar initial_variance = math::lit<Scalar>(0.1L);  // P0 diagonal [-^2]
   // Random walk of the peak coefficients per 10 ms step [-^2]: about 0.1 / sqrt(s) of drift, so a step
   // in mu is followed within a second while noise does not move a converged estimate.
   Scalar process_noise = math::lit<Scalar>(1e-5L);
-  Scalar state_min = math::lit<Scalar>(0.05L);  // box on every state [-] (method.md 6.1)
+  Scalar state_min = math::lit<Scalar>(0.05L);  // box on every state [-] (docs/method.md 6.1)
   Scalar state_max = math::lit<Scalar>(1.5L);
-  Scalar variance_min = math::lit<Scalar>(1e-6L);  // diag(P) floor [-^2] (lessons.md section 3 row 4)
+  Scalar variance_min = math::lit<Scalar>(1e-6L);  // diag(P) floor [-^2] (docs/background.md 8.5)
   Scalar variance_max = math::lit<Scalar>(0.25L);  // diag(P) ceiling [-^2]
   // Variance bound for a state that is not excited, enforced by a zero-innovation pseudo-observation
-  // (lessons.md 2.1 #2); only the baseline's independent coefficients need it (host_sim/baseline).
+  // (docs/background.md 8.1); only the baseline's independent coefficients need it (host_sim/baseline).
   Scalar unexcited_variance_bound = math::lit<Scalar>(0.05L);
   // Spread of one coefficient about the road's peak [-] (prior), and its random walk per 10 ms step
   // [-^2] (friction_filter.hpp, tied_coefficients): initial_variance and process_noise are the road's.
@@ -182,7 +182,7 @@ struct ExcitationTuning {
   // A coefficient is observable only while its normalised force |Fbar| / Fz (1 at the tyre's own peak)
   // exceeds this; below it, the state is held. 0.05 is about kappa = 0.003 or alpha = 0.2 deg.
   Scalar min_utilisation = math::lit<Scalar>(0.05L);
-  // And the slip itself must be large enough (method.md 6.1: |kappa| 0.005, |alpha| 0.3 deg): the
+  // And the slip itself must be large enough (docs/method.md 6.1: |kappa| 0.005, |alpha| 0.3 deg): the
   // offsets of the tyre model (ply steer, slip-induced side force) produce small forces at zero slip
   // that say nothing about the road, and a slip angle of a few hundredths of a degree is below what
   // the v_y pre-estimate can resolve.
@@ -209,7 +209,7 @@ struct StatusTuning {
   Scalar nis_window_time = math::lit<Scalar>(1.0L);  // [s]
 };
 
-// Plausibility limits on the conditioned inputs (lessons.md 2.3): a value outside them, a jump larger
+// Plausibility limits on the conditioned inputs (docs/background.md 8.3): a value outside them, a jump larger
 // than the rate limit in one step, or a value frozen bit-for-bit while driving makes the input unusable.
 template <typename Scalar>
 struct InputLimits {
@@ -239,10 +239,10 @@ struct Calibration {
   Scalar tyre_cornering_stiffness_scale = Scalar(1);
   Normaliser normaliser = Normaliser::kMfOwnPeak;
   // Typical roads for the adjacent-road selection and the road class: bit (1 << RoadId) per road.
-  // Default: the six of the paper, without dry cobblestone (method.md 1.3).
+  // Default: the six of the paper, without dry cobblestone (docs/method.md 1.3).
   std::uint8_t typical_roads = kDefaultTypicalRoads;
   Scalar adjacent_road_margin = math::lit<Scalar>(0.05L);  // hysteresis of the adjacent road [-]
-  Scalar lateral_weight_ks = Scalar(1);                    // Kiencke k_S (method.md 1.2) [-]
+  Scalar lateral_weight_ks = Scalar(1);                    // Kiencke k_S (docs/method.md 1.2) [-]
   Scalar aero_drag_area = math::lit<Scalar>(0.66L);        // C_d A [m^2], removed from a_x before the update
   Scalar air_density = math::lit<Scalar>(1.2L);            // [kg/m^3]
   FusionMode fusion = FusionMode::kInformationWeighted;

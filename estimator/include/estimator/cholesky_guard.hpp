@@ -1,5 +1,5 @@
 #pragma once
-// Cholesky factorisation of a covariance with a repair path (lessons.md 2.2 #5, section 3 row 10).
+// Cholesky factorisation of a covariance with a repair path (docs/background.md 8.2 and 8.5).
 //
 // UKF users of filterpy, mherb/kalman and Stone-Soup all report "matrix not positive definite" in the
 // sigma-point step. Rounding makes a covariance slightly asymmetric or slightly indefinite long before

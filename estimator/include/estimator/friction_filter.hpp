@@ -1,5 +1,5 @@
 #pragma once
-// The friction filter (method.md 6.1): a UKF over the eight peak coefficients
+// The friction filter (docs/method.md 6.1): a UKF over the eight peak coefficients
 // x = [mu_x FL FR RL RR, mu_y FL FR RL RR] with random-walk dynamics, augmented with the errors
 // dv_x, dv_y of the pre-estimated body velocities. The 3-DOF equations (1)-(3) are "deformed" with
 // F_x,ij = mu_x,ij Fbar_x,ij and F_y,ij = mu_y,ij Fbar_y,ij, where the normalised forces Fbar come from

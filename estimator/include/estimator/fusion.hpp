@@ -1,6 +1,6 @@
 #pragma once
 // Equation (36): from the per-wheel longitudinal and lateral peak estimates to one comprehensive
-// mu_peak with its uncertainty (method.md section 3). The fused value is a smooth function of the eight
+// mu_peak with its uncertainty (docs/method.md section 3). The fused value is a smooth function of the eight
 // filter states, so its variance is g^T P g with g the gradient; the 5 %/95 % bounds follow from it.
 
 #include <Eigen/Cholesky>

@@ -1,7 +1,7 @@
 #pragma once
 // Plausibility checks on the conditioned inputs before they reach the motion pre-estimation and the
-// filter (lessons.md 2.3): a value that is not finite, outside its physical range, jumps further in one
-// step than the car can, or stays bit-identical for a long time while driving is marked invalid for
+// filter (docs/background.md 8.3): a value that is not finite, outside its physical range, jumps further in
+// one step than the car can, or stays bit-identical for a long time while driving is marked invalid for
 // this step. The firmware's RX monitors have already removed bad frames; this catches bad content
 // (a stuck sensor, a spike) that a correct frame can still carry.
 

@@ -1,5 +1,5 @@
 #pragma once
-// Magic Formula tyre models (method.md section 4): the reference tyre F^MF(kappa, alpha, Fz) that the
+// Magic Formula tyre models (docs/method.md section 4): the reference tyre F^MF(kappa, alpha, Fz) that the
 // equal-ratio normalisation divides by its own peak friction.
 //
 // Two coefficient sets, one interface. Every tyre class provides
@@ -11,7 +11,7 @@
 // with inputs and outputs in the estimator's convention (types.hpp): SI units, kappa > 0 driving,
 // alpha > 0 producing Fy > 0, Fx forward and Fy to the left in the wheel frame.
 //
-// Camber is not modelled for the 2006 set: method.md gives its camber terms only in part, and a partial
+// Camber is not modelled for the 2006 set: docs/method.md gives its camber terms only in part, and a partial
 // camber model would produce a misleading camber thrust. Hence the camber-only coefficients of Table A3.1
 // (PDY3, PEY4, PKY3, PKY6, PKY7, PVY3, PVY4, RVY3) are not carried.
 
@@ -65,13 +65,13 @@ auto magic_argument(B b, Scalar c, Scalar e, X x) {
   return c * math::atan(bx - e * (bx - math::atan(bx)));
 }
 
-// y = sin(C atan(Bx - E (Bx - atan Bx))), the Magic Formula without D and shifts (method.md 4.1).
+// y = sin(C atan(Bx - E (Bx - atan Bx))), the Magic Formula without D and shifts (docs/method.md 4.1).
 template <typename B, typename X, typename Scalar>
 auto magic_sine(B b, Scalar c, Scalar e, X x) {
   return math::sin(magic_argument(b, c, e, x));
 }
 
-// G(B, C, E, x) = cos(C atan(Bx - E (Bx - atan Bx))), the combined-slip weighting shape (method.md 4.4).
+// G(B, C, E, x) = cos(C atan(Bx - E (Bx - atan Bx))), the combined-slip weighting shape (docs/method.md 4.4).
 template <typename B, typename X, typename Scalar>
 auto magic_cosine(B b, Scalar c, Scalar e, X x) {
   return math::cos(magic_argument(b, c, e, x));
@@ -90,7 +90,7 @@ SlipJet<Scalar> degrees(const SlipJet<Scalar>& radians) {
 
 // ---------------------------------------------------------------------------------------------------
 // MF 5.2 / Pacejka 2006 ("MF-Tyre 2002/2004"), ISO signs, turn slip off. Equations as in Pacejka,
-// "Tyre and Vehicle Dynamics", 2nd ed. 2006, section 4.3.2, transcribed in method.md 4.4.
+// "Tyre and Vehicle Dynamics", 2nd ed. 2006, section 4.3.2, transcribed in docs/method.md 4.4.
 
 template <typename Scalar>
 struct Mf2006Coefficients {
@@ -123,7 +123,7 @@ struct Mf2006Coefficients {
 };
 
 // Pacejka, "Tyre and Vehicle Dynamics", 2nd ed. 2006, Table A3.1: 205/60R15 91V at 2.2 bar, ISO signs
-// (as transcribed in method.md 4.4). Coefficients not listed there are 0.
+// (as transcribed in docs/method.md 4.4). Coefficients not listed there are 0.
 template <typename Scalar>
 constexpr Mf2006Coefficients<Scalar> pacejka2006_205_60r15() {
   using math::lit;
@@ -197,7 +197,7 @@ class MagicFormula2006 {
     return forces_iso(SlipJet<Scalar>::kappa(kappa), -SlipJet<Scalar>::alpha(alpha), fz);
   }
 
-  // Combined slip with the cosine weighting functions G (method.md 4.4). T: Scalar or SlipJet<Scalar>.
+  // Combined slip with the cosine weighting functions G (docs/method.md 4.4). T: Scalar or SlipJet<Scalar>.
   template <typename T>
   TyreForces<T> forces_iso(T kappa, T alpha_iso, Scalar fz) const {
     if (!(fz > detail::kMinTyreLoad<Scalar>)) {
@@ -317,7 +317,7 @@ struct Mf87Coefficients {
   std::array<Scalar, 9> b;   // longitudinal b0..b8
 };
 
-// The set of method.md 4.2 (as in Wong, "Theory of Ground Vehicles").
+// The set of docs/method.md 4.2 (as in Wong, "Theory of Ground Vehicles").
 template <typename Scalar>
 constexpr Mf87Coefficients<Scalar> bakker_nyborg_pacejka_1987() {
   using math::lit;
@@ -342,7 +342,7 @@ class MagicFormula87 {
     return forces(kappa, alpha, fz, Scalar(0));
   }
 
-  // Combined slip by the similarity method (Bakker, Pacejka & Lidner 1989; method.md 4.5), with
+  // Combined slip by the similarity method (Bakker, Pacejka & Lidner 1989; docs/method.md 4.5), with
   // sigma_x = kappa / (1 + kappa), sigma_y = tan(alpha) / (1 + kappa). Both pure curves are read at the
   // combined theoretical slip sigma through the exact inverse of that map, kappa = sigma / (1 -+ sigma)
   // and alpha = atan(sigma), so the result is the pure force whenever the other slip is zero. Written

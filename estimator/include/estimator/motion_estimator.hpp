@@ -1,6 +1,6 @@
 #pragma once
 // Motion pre-estimation: longitudinal velocity v_x (reference speed) and lateral velocity v_y of the
-// CG, the kinematic inputs the slip computation and the UKF need (method.md 6.1 and 7.1).
+// CG, the kinematic inputs the slip computation and the UKF need (docs/method.md 6.1 and 7.1).
 //
 // v_x. Every wheel is first converted to the v_x at which it would roll freely (so inner and outer
 // wheels in a turn agree). Slip always shifts a wheel reading in the direction of its tyre force
@@ -41,7 +41,7 @@ namespace mu::est {
 
 template <typename Scalar>
 struct MotionEstimatorParams {
-  // Clamp of the caller's dt [s] (lessons.md 2.4 #17: a stall or a time jump must not become one huge
+  // Clamp of the caller's dt [s] (docs/background.md 8.4: a stall or a time jump must not become one huge
   // integration step).
   Scalar dt_min = math::lit<Scalar>(0.001L);
   Scalar dt_max = math::lit<Scalar>(0.1L);

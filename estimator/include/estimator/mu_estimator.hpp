@@ -1,5 +1,5 @@
 #pragma once
-// The estimator task's whole computation for one 10 ms step (method.md 7.1):
+// The estimator task's whole computation for one 10 ms step (docs/method.md 7.1):
 //   plausibility -> motion pre-estimation (v_x, v_y) -> wheel kinematics and loads -> normalised tyre
 //   forces -> friction filter (UKF over 8 peak coefficients) -> fusion (36) -> status.
 // Pure computation: no I/O, no clock, no heap. The firmware conditions CAN signals into
@@ -43,7 +43,7 @@
 
 namespace mu::est {
 
-// The codes of MUE_Status and MUE_Source (can_matrix.md).
+// The codes of MUE_Status and MUE_Source (docs/can_interface.md 6.1).
 enum class EstimatorStatus : std::uint8_t {
   kInit = 0,
   kNotExcited = 1,

@@ -1,5 +1,5 @@
 #pragma once
-// The equal-ratio normalisation (method.md section 2, equations (23)-(31)): if the friction curves of
+// The equal-ratio normalisation (docs/method.md section 2, equations (23)-(31)): if the friction curves of
 // adjacent roads are one shape scaled by their peak, a tyre force on the unknown road is
 // F = mu_max * Fbar with Fbar = F_h / mu_max,h, so the whole curve (even at 1-5 % slip) carries
 // information about mu_max. Fbar comes from the Magic Formula tyre; this file divides it by the chosen
@@ -64,7 +64,7 @@ TyreForces<SlipJet<typename Tyre::scalar_type>> normalised_forces_with_slopes(
                    friction_reference(tyre, fz, normaliser, adjacent_road_peak));
 }
 
-// "Selection of adjacent road" (method.md 2 [RECON]): the typical road whose peak is closest to the
+// "Selection of adjacent road" (docs/method.md 2 [RECON]): the typical road whose peak is closest to the
 // current estimate. The estimate is noisy near a midpoint between two peaks, so the selection moves
 // only when another road is closer by more than the hysteresis margin.
 template <typename Scalar>
@@ -107,7 +107,7 @@ class AdjacentRoadSelector {
 };
 
 // Where the Kiencke peak of reference road h lies when only s_L can change at the current slip angle
-// (method.md 3, candidate A; the Figure-9 argument). Braking form, s_S = sin(alpha).
+// (docs/method.md 3, candidate A; the Figure-9 argument). Braking form, s_S = sin(alpha).
 template <typename Scalar>
 struct PeakAreaAtSlipAngle {
   Scalar s_l_star;    // longitudinal slip that reaches the peak area, >= 0

@@ -1,6 +1,6 @@
 #pragma once
 // Typical road surfaces: the Burckhardt friction curve with Kiencke's resultant-slip extension
-// (method.md section 1). These curves are the "adjacent roads" of the equal-ratio normalisation and the
+// (docs/method.md section 1). These curves are the "adjacent roads" of the equal-ratio normalisation and the
 // reference surface of the fusion step; they also drive the Kiencke truth plant.
 //
 // Sources: Burckhardt, "Fahrwerktechnik: Radschlupf-Regelsysteme", Vogel 1993, as tabulated in
@@ -14,8 +14,8 @@
 
 namespace mu::est {
 
-// Values 1..6 are the MUE_RoadClass codes of can_matrix.md, so the id goes onto CAN unchanged. Dry
-// cobblestone has no CAN code: its curve shape breaks the equal-ratio property (method.md 1.3).
+// Values 1..6 are the MUE_RoadClass codes of docs/can_interface.md 6.1, so the id goes onto CAN unchanged.
+// Dry cobblestone has no CAN code: its curve shape breaks the equal-ratio property (docs/method.md 1.3).
 enum class RoadId : std::uint8_t {
   kDryAsphalt = 1,
   kDryConcrete = 2,
@@ -41,7 +41,7 @@ struct BurckhardtRoad {
   Scalar c4;  // Kiencke wetness/speed term [s/m], 0.02..0.04 when used; 0 = no speed dependence
 };
 
-// The c1..c3 table of Burckhardt 1993 (method.md 1.3).
+// The c1..c3 table of Burckhardt 1993 (docs/method.md 1.3).
 template <typename Scalar>
 constexpr BurckhardtRoad<Scalar> burckhardt_road(RoadId id, Scalar c4 = Scalar(0)) {
   using math::lit;
@@ -138,7 +138,7 @@ CurvePeak<Scalar> curve_peak(const BurckhardtRoad<Scalar>& road, Scalar speed = 
 }
 
 // Kiencke slips (18)-(19). longitudinal is s_L with the sign of the force it produces: > 0 driving,
-// < 0 braking (method.md 1.2, "unified definition"); lateral is s_S with the sign of alpha.
+// < 0 braking (docs/method.md 1.2, "unified definition"); lateral is s_S with the sign of alpha.
 template <typename Scalar>
 struct KienckeSlip {
   Scalar longitudinal = Scalar(0);
@@ -200,7 +200,7 @@ class TypicalRoadSet {
  public:
   static constexpr std::size_t kCapacity = 7;
 
-  // The six roads of the paper (method.md 1.3 [RECON]): every surface except dry cobblestone.
+  // The six roads of the paper (docs/method.md 1.3 [RECON]): every surface except dry cobblestone.
   static TypicalRoadSet standard() {
     TypicalRoadSet set;
     for (const RoadId id : {RoadId::kDryAsphalt, RoadId::kDryConcrete, RoadId::kWetAsphalt,

@@ -1,5 +1,5 @@
 #pragma once
-// The model-form uncertainty of the equal-ratio assumption (method.md 1.4, 2).
+// The model-form uncertainty of the equal-ratio assumption (docs/method.md 1.4, 2).
 //
 // The filter infers mu_peak from a force at a slip through one curve shape, the calibrated Magic
 // Formula tyre scaled by its peak: F = mu Fbar_MF(s) Fz. Below the peak the same force and slip fit
@@ -7,7 +7,7 @@
 // road whose curve is Burckhardt road r scaled to its peak, F = mu_r Bbar_r(s) Fz with
 // Bbar_r = mu_B,r(s) / mu_B,r,peak, so mu_r = mu Fbar_MF(s) / Bbar_r(s). Near the peak every shape
 // gives the same mu; at a few percent of slip the Burckhardt curves of snow and ice rise three to six
-// times faster than the tyre's (method.md 1.4: the equal ratio holds within ~5 % only among the
+// times faster than the tyre's (docs/method.md 1.4: the equal ratio holds within ~5 % only among the
 // asphalt and concrete curves and between wet asphalt and wet cobblestone). No data at one operating
 // point can tell the shapes apart, so the published bounds cover every shape that is consistent with
 // itself: road r's alternative counts only when mu_r is closer to r's own peak than to any other

@@ -1,10 +1,10 @@
 #pragma once
 // Vocabulary shared by every part of the estimator.
 //
-// Conventions (ISO 8855, as in can_matrix.md): body axes x forward, y left, z up; yaw rate and steer
-// angle positive counter-clockwise. Tyre forces are in the wheel frame: Fx forward, Fy to the left.
+// Conventions (ISO 8855, as in docs/can_interface.md 1): body axes x forward, y left, z up; yaw rate and
+// steer angle positive counter-clockwise. Tyre forces are in the wheel frame: Fx forward, Fy to the left.
 // Longitudinal slip kappa is positive when driving, (omega*R - v_cx) / |v_cx| (MF convention). Slip
-// angle alpha is defined so that alpha > 0 produces Fy > 0 (method.md section 5).
+// angle alpha is defined so that alpha > 0 produces Fy > 0 (docs/method.md section 5).
 
 #include <array>
 #include <cstddef>

@@ -1,6 +1,6 @@
 #pragma once
-// Static-allocation scaled Unscented Kalman Filter (method.md 6.2; design.md "UKF numerics";
-// lessons.md 2.2 and section 3 rows 1-4, 10, 14). The structure and guards follow PX4 EKF2:
+// Static-allocation scaled Unscented Kalman Filter (docs/method.md 6.2; docs/architecture.md 6.4;
+// docs/background.md 8.2 and 8.5). The structure and guards follow PX4 EKF2:
 // every numerical failure has its own status bit and counter, and a bad step leaves the filter as it
 // was instead of propagating NaN or an indefinite covariance.
 //
@@ -9,7 +9,7 @@
 // Every weight is non-negative, so the sampled covariances are sums of positive semi-definite terms
 // and cannot lose definiteness by cancellation; float32 is safe. The widely copied alpha = 1e-3 gives
 // W0(m) = 1 - 1/alpha^2 ~ -1e6 for n = 8: two sums of size 1e6 cancel to O(1), which leaves no
-// significant digit in float32 (lessons.md 2.2 #8). kappa = 3 - n would match the Gaussian fourth
+// significant digit in float32 (docs/background.md 8.2). kappa = 3 - n would match the Gaussian fourth
 // moment, but for n = 8 it makes W0 = -5/3 < 0; the friction measurement is linear in mu for fixed
 // inputs, so higher moments buy nothing and the sign of the weights matters more.
 
@@ -175,14 +175,14 @@ class Ukf {
     StateVector state_min = StateVector::Constant(-std::numeric_limits<Scalar>::max());
     StateVector state_max = StateVector::Constant(std::numeric_limits<Scalar>::max());
     // Clamp of diag(P) after every step. A floor keeps a long-unexcited state from collapsing
-    // (lessons.md section 3 row 4); the ceiling scales row and column together, which keeps the
+    // (docs/background.md 8.5); the ceiling scales row and column together, which keeps the
     // correlations instead of raising them as plain clipping would (row 3).
     StateVector variance_min = StateVector::Zero();
     StateVector variance_max = StateVector::Constant(std::numeric_limits<Scalar>::max());
     // First jitter, relative to max|diag(P)|; each further retry adds ten times more.
     Scalar jitter_relative = math::sqrt(std::numeric_limits<Scalar>::epsilon());
     std::uint8_t cholesky_retries = 1;
-    // At most one covariance reset per this many predict calls (lessons.md section 3 row 14); at the
+    // At most one covariance reset per this many predict calls (docs/background.md 8.5); at the
     // 10 ms filter step, 100 is one second. The first reset is always allowed.
     std::uint32_t reset_min_interval_steps = 100;
     // Gate::kApply rejects an update whose NIS exceeds nis_thresholds[k - 1], k = number of active
@@ -298,7 +298,7 @@ class Ukf {
     return result;
   }
 
-  // Zero-innovation pseudo-observation of state i (PX4-Autopilot #24214; lessons.md 2.1 #2): if
+  // Zero-innovation pseudo-observation of state i (PX4-Autopilot #24214; docs/background.md 8.1): if
   // P(i,i) > variance_bound, a scalar update of x(i) with an innovation of zero and the noise variance
   // r = b P(i,i) / (P(i,i) - b) that brings P(i,i) exactly to b. x is not changed; the rest of P is
   // updated consistently (a Kalman update with r > 0 keeps P positive definite), which clipping would

@@ -1,5 +1,5 @@
 #pragma once
-// Rigid-body plane model of the car (method.md section 5): vehicle parameters, the 3-DOF force balance
+// Rigid-body plane model of the car (docs/method.md section 5): vehicle parameters, the 3-DOF force balance
 // (1)-(3) that the UKF uses as its measurement function, the quasi-static wheel loads (4), and the
 // linear single-track steady state that the lateral-velocity pre-estimate leaks toward.
 //
@@ -13,7 +13,7 @@
 
 namespace mu::est {
 
-// Defaults: the CarSim "C-class" numbers that public code around the paper uses (method.md section 5),
+// Defaults: the CarSim "C-class" numbers that public code around the paper uses (docs/method.md section 5),
 // plus assumptions marked RECON. They are placeholders until the real car is measured.
 template <typename Scalar>
 struct VehicleParams {
@@ -25,7 +25,7 @@ struct VehicleParams {
   Scalar track_front = math::lit<Scalar>(1.55L);        // t_f [m], RECON
   Scalar track_rear = math::lit<Scalar>(1.55L);         // t_r [m], RECON
   Scalar cg_height = math::lit<Scalar>(0.54L);          // h [m]
-  // Effective rolling radius R_e [m], RECON (method.md gives 0.31-0.325). The ESC already sends
+  // Effective rolling radius R_e [m], RECON (docs/method.md gives 0.31-0.325). The ESC already sends
   // circumferential speeds (omega x its own nominal radius); conditioning rescales them by R_e / R_esc.
   Scalar rolling_radius = math::lit<Scalar>(0.31L);
   Scalar wheel_inertia = math::lit<Scalar>(0.9L);    // spin inertia of one wheel [kg m^2], RECON
@@ -40,9 +40,9 @@ struct VehicleParams {
   // which is exactly equation (4); true uses roll_stiffness_front_share = k_phi_f / (k_phi_f + k_phi_r).
   bool use_roll_stiffness_split = false;
   Scalar roll_stiffness_front_share = math::lit<Scalar>(0.5L);
-  // Speed floor of slip denominators [m/s] (method.md section 5: v_min ~ 1 m/s).
+  // Speed floor of slip denominators [m/s] (docs/method.md section 5: v_min ~ 1 m/s).
   Scalar slip_speed_floor = math::lit<Scalar>(1.0L);
-  // Low-speed mode hysteresis on |v_x| [m/s]: slips are meaningless near standstill (lessons.md 2.2 #10).
+  // Low-speed mode hysteresis on |v_x| [m/s]: slips are meaningless near standstill (docs/background.md 8.2).
   Scalar low_speed_enter_below = math::lit<Scalar>(1.5L);
   Scalar low_speed_exit_above = math::lit<Scalar>(2.5L);
 };
@@ -74,7 +74,7 @@ PlaneVector<Scalar> wheel_position(const VehicleParams<Scalar>& params, std::siz
   return position;
 }
 
-// Only the front wheels steer, both by the same road-wheel angle (method.md section 5).
+// Only the front wheels steer, both by the same road-wheel angle (docs/method.md section 5).
 template <typename Scalar>
 Scalar wheel_steer_angle(Scalar front_steer_angle, std::size_t wheel) {
   return is_front(wheel) ? front_steer_angle : Scalar(0);

@@ -1,9 +1,9 @@
 #pragma once
-// Per-wheel kinematics (method.md section 5): wheel-centre velocities, their rotation into the wheel
+// Per-wheel kinematics (docs/method.md section 5): wheel-centre velocities, their rotation into the wheel
 // frame, slip angle, and slip ratio in the two conventions the method needs: the Magic Formula kappa
 // (4.6) and Kiencke's s_L, s_S (1.2, (18)-(19)). Near standstill every slip divides by ~0, so a
-// low-speed mode with hysteresis reports zero slips flagged invalid instead (lessons.md 2.2 #10 and
-// section 3 row 17: MPCC and gazebo had to patch exactly this singularity).
+// low-speed mode with hysteresis reports zero slips flagged invalid instead (docs/background.md 8.2 and
+// 8.5: MPCC and gazebo had to patch exactly this singularity).
 //
 // Sign conventions follow types.hpp. All slips carry the sign of the force they produce, also in
 // reverse: kappa > 0 pushes the car forward, alpha > 0 pushes it to the left.
@@ -66,14 +66,14 @@ PlaneVector<Scalar> rotate_body_to_wheel(PlaneVector<Scalar> body, Scalar steer_
   return SteerRotation<Scalar>(steer_angle).body_to_wheel(body);
 }
 
-// alpha = -atan(v_cy / |v_cx|): forward this is delta - atan(v_Y / v_X) of method.md section 5; with
+// alpha = -atan(v_cy / |v_cx|): forward this is delta - atan(v_Y / v_X) of docs/method.md section 5; with
 // |v_cx| the lateral force keeps opposing lateral sliding in reverse. atan2 stays bounded at v_cx = 0.
 template <typename Scalar>
 Scalar slip_angle(PlaneVector<Scalar> wheel_velocity) {
   return -math::atan2(wheel_velocity.y, math::abs(wheel_velocity.x));
 }
 
-// MF kappa = (omega R - v_cx) / max(|v_cx|, v_min) (method.md 4.6 and section 5).
+// MF kappa = (omega R - v_cx) / max(|v_cx|, v_min) (docs/method.md 4.6 and section 5).
 template <typename Scalar>
 Scalar slip_ratio(Scalar circumferential_speed, Scalar wheel_long_velocity, Scalar speed_floor) {
   return (circumferential_speed - wheel_long_velocity) /

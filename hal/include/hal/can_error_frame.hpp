@@ -4,7 +4,7 @@
 // BusState sequence the live ECU saw.
 //
 // An error frame carries its class bits in the identifier (CanFrame::kError set, id = class mask) and
-// details in the 8 data bytes. Values from linux/can/error.h (ecosystem.md 2.3); socketcan_port.cpp
+// details in the 8 data bytes. Values from linux/can/error.h (docs/background.md 3.3); socketcan_port.cpp
 // checks them against the kernel header.
 
 #include <cstdint>

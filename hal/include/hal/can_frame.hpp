@@ -3,7 +3,7 @@
 //
 // The layout is the project's own, not the kernel's struct can_frame: flags live in their own byte so that
 // the identifier is always a plain number (no CAN_EFF_FLAG/CAN_RTR_FLAG/CAN_ERR_FLAG bits mixed in), and one
-// type covers classical and FD payloads. Constants follow linux/can.h (ecosystem.md section 6).
+// type covers classical and FD payloads. Constants follow linux/can.h (docs/background.md section 3.4).
 
 #include <array>
 #include <cstddef>
@@ -82,8 +82,8 @@ constexpr bool is_well_formed(const CanFrame& frame) {
   return has_consistent_flags(frame) && has_valid_identifier(frame) && has_valid_length(frame);
 }
 
-// The frame format of the ECU's inputs (can_matrix.md): the ECU ignores every other frame with their IDs,
-// and mu_decode says so instead of decoding them.
+// The frame format of the ECU's inputs (docs/can_interface.md 2.1): the ECU ignores every other frame with
+// their IDs, and mu_decode says so instead of decoding them.
 constexpr bool is_classical_data_frame(const CanFrame& frame) {
   return !frame.is_extended() && !frame.is_rtr() && !frame.is_fd() && !frame.is_error();
 }

@@ -1,7 +1,7 @@
 #pragma once
 // candump log files (`candump -l` / `candump -L`): parse and format single lines, and stream whole logs.
 //
-// Line format (can-utils lib.c, ecosystem.md section 2.1):  (<sec>.<usec>) <iface> <frame>[ R|T]
+// Line format (can-utils lib.c, docs/background.md section 3.1):  (<sec>.<usec>) <iface> <frame>[ R|T]
 //   <frame>:  123#DEADBEEF  123#11.22.33  123#  123#R  123#R5  12345678#...  20000080#...  123##1112233
 // Everything here is pure C++ over a ByteSource/ByteSink with fixed buffers: it runs on the host and on a
 // heap-free target alike.

@@ -1,7 +1,7 @@
 #pragma once
 // slcan (Lawicel serial-line CAN) ASCII codec: one classical CAN frame or one adapter command per line,
-// each line ended by CR (ecosystem.md section 5). Fixed buffers, no heap, no stdio: the same code runs in
-// the target firmware (UART side) and in host tools.
+// each line ended by CR (docs/background.md section 6). Fixed buffers, no heap, no stdio: the same code runs
+// in the target firmware (UART side) and in host tools.
 //
 //   t<iii><l><dd..>[tttt]        11-bit data frame          t4563112233
 //   T<iiiiiiii><l><dd..>[tttt]   29-bit data frame          T12ABCDEF2AA55

@@ -1,5 +1,5 @@
 #pragma once
-// CAN port over an slcan serial line (ecosystem.md sections 5 and 7.4): the ECU plays the slcan adapter
+// CAN port over an slcan serial line (docs/background.md sections 6 and 7.2): the ECU plays the slcan adapter
 // and the host is the application (slcand, slcanpty's user, or tests/target/slcan_stream.py). Frame lines
 // from the host are the frames the ECU receives; the ECU's transmitted frames go back as frame lines.
 // Fixed buffers, no heap: it runs on the target over a UART and on the host over any SerialLink.

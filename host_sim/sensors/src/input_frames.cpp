@@ -15,7 +15,7 @@ using can::INS_Velocity;
 using can::PT_WheelTorques;
 using can::SAS_SteeringWheel;
 
-// can_matrix.md, "Quality and signal-not-available codes".
+// docs/can_interface.md 4.
 constexpr std::uint8_t kQfOk = 3;
 constexpr std::uint8_t kQfDegraded = 2;
 constexpr std::uint8_t kQBitValid = 1;

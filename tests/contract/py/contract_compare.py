@@ -1,5 +1,6 @@
-"""Field-by-field comparison of the contract read from can_matrix.md with the DBC. Each difference is one
-human-readable line naming the frame, the signal and the field, so that a failing test says what to fix."""
+"""Field-by-field comparison of the contract read from the matrix page (tests/contract/data/can_matrix.md)
+with the DBC. Each difference is one human-readable line naming the frame, the signal and the field, so
+that a failing test says what to fix."""
 
 from __future__ import annotations
 

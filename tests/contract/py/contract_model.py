@@ -77,7 +77,7 @@ class Frame:
 
 
 def network_bits(sig: Signal) -> Tuple[int, ...]:
-    """Bit positions in MSB-first "network" numbering (ecosystem.md 1.2), used for overlap and DLC checks."""
+    """Bit positions in MSB-first "network" numbering (docs/background.md 2.2), for overlap and DLC checks."""
 
     def net(b: int) -> int:
         return 8 * (b // 8) + 7 - b % 8

@@ -1,6 +1,6 @@
 """A deliberately small DBC reader for the contract test, written apart from can_dbc/dbcgen so that a mistake
 in the generator's parser cannot hide the same mistake in the DBC. It understands the statements the project
-DBC uses (ecosystem.md 1.1) and raises DbcError on a BO_/SG_/VAL_/BA_ line it cannot read."""
+DBC uses (docs/background.md 2.1) and raises DbcError on a BO_/SG_/VAL_/BA_ line it cannot read."""
 
 from __future__ import annotations
 

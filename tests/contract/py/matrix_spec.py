@@ -1,4 +1,5 @@
-"""Reads the CAN contract from can_matrix.md's own wording, independently of the DBC and of the generator.
+"""Reads the CAN contract from the matrix page's own wording (tests/contract/data/can_matrix.md),
+independently of the DBC and of the generator.
 
 The page writes signals as `Name start|len@order sign (factor,offset) unit`, abbreviates repeated ones
 (`WhlTq_FR 28|12@1-`, `MUE_MuX_FR 28|12`, `_FR 24|8`, "(all `@1+`)"), states SNA codes after the spec or after

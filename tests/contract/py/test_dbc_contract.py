@@ -1,4 +1,5 @@
-"""can_dbc/mu_ecu.dbc against the contract can_matrix.md and the independent conformance vectors.
+"""can_dbc/mu_ecu.dbc against the contract page tests/contract/data/can_matrix.md and the independent
+conformance vectors.
 
 Paths come from MU_DBC, MU_MATRIX and MU_VECTORS (set by ctest); the defaults are the repository layout.
 """
@@ -19,12 +20,13 @@ _HERE = Path(__file__).resolve().parent
 DBC_PATH = Path(os.environ.get("MU_DBC", _HERE / "../../../can_dbc/mu_ecu.dbc"))
 MATRIX_PATH = Path(os.environ.get("MU_MATRIX", _HERE / "../data/can_matrix.md"))
 VECTORS_PATH = Path(os.environ.get("MU_VECTORS", _HERE / "../data/can_matrix_vectors.tsv"))
-# The shared folder beside the project (../shared from the project root), present for developers and CI.
+# The customer's originals of the data/ copies, in a folder beside the project root: present for developers
+# and CI, absent in a plain clone (DataCopyTest is then skipped).
 SHARED_PATH = Path(os.environ.get("MU_SHARED", _HERE / "../../../../shared"))
 
 
 def read_text(path: Path) -> str:
-    # DBC files are cp1252 by convention (ecosystem.md 1.1); Latin-1 never fails and keeps ASCII intact.
+    # DBC files are cp1252 by convention (docs/background.md 2.1); Latin-1 never fails and keeps ASCII intact.
     return path.read_bytes().decode("latin-1")
 
 

@@ -51,7 +51,7 @@ def dbc_bits_lsb_first(sig: Signal) -> List[int]:
     if sig.order == INTEL:
         return list(range(sig.start, sig.start + sig.length))
     bits, bit = [], sig.start
-    for _ in range(sig.length):  # the sawtooth walk from the MSB (ecosystem.md 1.2)
+    for _ in range(sig.length):  # the sawtooth walk from the MSB (docs/background.md 2.2)
         bits.append(bit)
         bit = bit + 15 if bit % 8 == 0 else bit - 1
     return bits[::-1]

@@ -1,4 +1,4 @@
-// Magic Formula tyres against the [CHECK] tables of method.md 4.2 (MF87) and 4.4 (Pacejka 2006,
+// Magic Formula tyres against the [CHECK] tables of docs/method.md 4.2 (MF87) and 4.4 (Pacejka 2006,
 // 205/60R15), plus the structural properties the estimator relies on (friction scaling, combined slip,
 // sign conventions).
 //
@@ -36,14 +36,14 @@ struct TyreRow {
   double k_y;
 };
 
-// method.md 4.4 [CHECK]; K_y in ISO signs.
+// docs/method.md 4.4 [CHECK]; K_y in ISO signs.
 constexpr std::array<TyreRow, 3> kMf2006Table = {{
     {2000.0, 1.228, 0.165, 1.005, 14.2, 38204.0, -26609.0},
     {4000.0, 1.210, 0.147, 0.945, 14.0, 86040.0, -46009.0},
     {6000.0, 1.191, 0.131, 0.884, 14.8, 145326.0, -56303.0},
 }};
 
-// method.md 4.2 [CHECK]; C_kappa per unit slip, C_alpha per rad.
+// docs/method.md 4.2 [CHECK]; C_kappa per unit slip, C_alpha per rad.
 constexpr std::array<TyreRow, 3> kMf87Table = {{
     {2000.0, 1.101, 0.119, 0.967, 9.4, 56657.0, 40610.0},
     {4000.0, 1.059, 0.104, 0.923, 9.4, 128816.0, 58862.0},
@@ -71,7 +71,7 @@ TYRE_SCALAR_TEST(Mf2006PurePeaksMatchTable) {
   }
 }
 
-// mu_x,MF = D_x / Fz = PDX1 + PDX2 dfz, mu_y,MF = |PDY1 + PDY2 dfz| (method.md 2); 0.99 at 4 kN.
+// mu_x,MF = D_x / Fz = PDX1 + PDX2 dfz, mu_y,MF = |PDY1 + PDY2 dfz| (docs/method.md 2); 0.99 at 4 kN.
 TYRE_SCALAR_TEST(Mf2006PeakFrictionIsDOverFz) {
   const MagicFormula2006<Scalar> tyre;
   for (const double fz : {2000.0, 4000.0, 6000.0}) {
@@ -131,7 +131,8 @@ TYRE_SCALAR_TEST(Mf2006SignConventionAdapter) {
   EXPECT_GT(wide(tyre.slip_stiffness(fz).cornering), 0.0);
 }
 
-// LMUX / LMUY act on D only; B = K / (C D) compensates, so the slip stiffness does not move (method.md 4.4).
+// LMUX / LMUY act on D only; B = K / (C D) compensates, so the slip stiffness does not move
+// (docs/method.md 4.4).
 TYRE_SCALAR_TEST(Mf2006FrictionScalingMovesPeakNotStiffness) {
   const MagicFormula2006<Scalar> nominal;
   Mf2006Coefficients<Scalar> scaled_coefficients = pacejka2006_205_60r15<Scalar>();
@@ -212,7 +213,7 @@ TYRE_SCALAR_TEST(Mf87PurePeaksMatchTable) {
         [&](Scalar alpha) { return tyre.pure_forces(Scalar(0), alpha, fz).fy / fz; }, 0.0, deg(40.0));
     EXPECT_NEAR(y.value, row.mu_y_peak, 1e-3) << row.fz;
     EXPECT_NEAR(to_deg(y.x), row.alpha_at_peak_deg, kAlphaLocationToleranceDeg) << row.fz;
-    // mu_x,MF = (b1 Fz + b2) / 1000, mu_y,MF = (a1 Fz + a2) / 1000 with Fz in kN (method.md 2).
+    // mu_x,MF = (b1 Fz + b2) / 1000, mu_y,MF = (a1 Fz + a2) / 1000 with Fz in kN (docs/method.md 2).
     const double fz_kn = row.fz / 1000.0;
     EXPECT_NEAR(wide(tyre.peak_mu_x(fz)), (-21.3 * fz_kn + 1144.0) / 1000.0, 1e-6);
     EXPECT_NEAR(wide(tyre.peak_mu_y(fz)), (-22.1 * fz_kn + 1011.0) / 1000.0, 1e-6);

@@ -1,4 +1,4 @@
-// Equal-ratio normalisation, adjacent-road selection and the peak area at a slip angle (method.md 1.5,
+// Equal-ratio normalisation, adjacent-road selection and the peak area at a slip angle (docs/method.md 1.5,
 // 2 and 3 candidate A).
 
 #include "estimator/normalisation.hpp"
@@ -30,7 +30,7 @@ struct PeakAreaRow {
   double mu_s_star;
 };
 
-// method.md 1.5: dry asphalt, braking definition, k_S = 1, c4 = 0. The table's theta* follows from s_L*
+// docs/method.md 1.5: dry asphalt, braking definition, k_S = 1, c4 = 0. The table's theta* follows from s_L*
 // printed to 0.001, and d theta / d s_L reaches 4.8 rad per unit slip at 8 deg (0.0005 in s_L is 0.14 deg),
 // so theta* is checked to one unit of its printed digit, 0.1 deg.
 constexpr std::array<PeakAreaRow, 6> kPeakAreaTable = {{
@@ -56,8 +56,9 @@ TYRE_SCALAR_TEST(PeakAreaAtSlipAngleMatchesTable) {
   }
 }
 
-// Candidate A's closed form equals the "equivalent" statement of method.md 3: the maximum over s_L >= 0 of
-// the Kiencke utilisation at fixed alpha, built here from wheel speeds through the braking slip definition.
+// Candidate A's closed form equals the "equivalent" statement of docs/method.md 3: the maximum over
+// s_L >= 0 of the Kiencke utilisation at fixed alpha, built here from wheel speeds through the braking
+// slip definition.
 TYRE_SCALAR_TEST(PeakAreaIsTheMaximumAlongTheSlipLine) {
   const Scalar v = Scalar(20);
   for (const RoadId id : {RoadId::kDryAsphalt, RoadId::kWetAsphalt, RoadId::kSnow}) {

@@ -1,4 +1,4 @@
-// Burckhardt / Kiencke road model against the [CHECK] tables of method.md 1.3 and 1.4 and the slip
+// Burckhardt / Kiencke road model against the [CHECK] tables of docs/method.md 1.3 and 1.4 and the slip
 // definitions of 1.2.
 
 #include "estimator/road_model.hpp"
@@ -29,7 +29,7 @@ struct PeakRow {
   double mu_at_full_slip;
 };
 
-// method.md 1.3, columns mu_peak (c4 = 0), s* and mu(s = 1).
+// docs/method.md 1.3, columns mu_peak (c4 = 0), s* and mu(s = 1).
 constexpr std::array<PeakRow, 6> kPeakTable = {{
     {RoadId::kDryAsphalt, 1.170, 0.170, 0.760},
     {RoadId::kDryConcrete, 1.090, 0.160, 0.660},
@@ -78,7 +78,7 @@ struct SpeedPeakRow {
   std::array<double, 5> slip;
 };
 
-// method.md 1.3, "With c4 != 0": dry asphalt, dry concrete, wet asphalt, wet cobble, snow.
+// docs/method.md 1.3, "With c4 != 0": dry asphalt, dry concrete, wet asphalt, wet cobble, snow.
 constexpr std::array<RoadId, 5> kSpeedTableRoads = {
     RoadId::kDryAsphalt, RoadId::kDryConcrete, RoadId::kWetAsphalt, RoadId::kWetCobblestone, RoadId::kSnow};
 constexpr std::array<SpeedPeakRow, 3> kSpeedPeakTable = {{
@@ -117,7 +117,7 @@ TYRE_SCALAR_TEST(KienckeSpeedPeakIsTheCurveMaximum) {
 
 constexpr std::array<double, 9> kNormalisedSlips = {0.01, 0.02, 0.05, 0.10, 0.15, 0.20, 0.30, 0.50, 1.0};
 
-// method.md 1.4, normalised curves mu(s) / mu_peak, in the order of kTableOrder.
+// docs/method.md 1.4, normalised curves mu(s) / mu_peak, in the order of kTableOrder.
 constexpr std::array<std::array<double, 9>, 7> kNormalisedTable = {{
     {0.229, 0.408, 0.742, 0.950, 0.997, 0.996, 0.960, 0.872, 0.650},  // dry asphalt
     {0.239, 0.425, 0.762, 0.960, 0.999, 0.993, 0.950, 0.852, 0.606},  // dry concrete
@@ -147,7 +147,7 @@ struct PairRow {
   std::array<double, 5> ratio;
 };
 
-// method.md 1.4, ratio mu1(s) / mu2(s) at s = 0.01 / 0.05 / 0.10 / 0.20 / 0.50.
+// docs/method.md 1.4, ratio mu1(s) / mu2(s) at s = 0.01 / 0.05 / 0.10 / 0.20 / 0.50.
 constexpr std::array<double, 5> kPairSlips = {0.01, 0.05, 0.10, 0.20, 0.50};
 constexpr std::array<PairRow, 4> kPairTable = {{
     {RoadId::kDryAsphalt, RoadId::kDryConcrete, 1.073, {1.026, 1.046, 1.062, 1.077, 1.099}},

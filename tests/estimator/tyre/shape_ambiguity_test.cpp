@@ -1,5 +1,5 @@
 // The model-form range of the equal-ratio assumption (shape_ambiguity.hpp), against the normalised
-// Burckhardt curves printed in method.md 1.4 (three decimals, so ratios agree to about 1e-3).
+// Burckhardt curves printed in docs/method.md 1.4 (three decimals, so ratios agree to about 1e-3).
 
 #include "estimator/shape_ambiguity.hpp"
 
@@ -14,9 +14,9 @@
 namespace mu::est {
 namespace {
 
-// method.md 1.4 at s = 0.05: wet cobblestone mu / mu_peak = 0.843.
+// docs/method.md 1.4 at s = 0.05: wet cobblestone mu / mu_peak = 0.843.
 constexpr double kWetCobbleAtFivePercent = 0.843;
-// method.md 1.4 at s = 0.15: dry asphalt 0.997.
+// docs/method.md 1.4 at s = 0.15: dry asphalt 0.997.
 constexpr double kDryAsphaltAtFifteenPercent = 0.997;
 constexpr double kTableTolerance = 1e-3;
 

@@ -1,5 +1,5 @@
 // predict, update and hold_state allocate nothing, on the normal path and on the fault paths
-// (ecosystem.md 4.5). EIGEN_RUNTIME_NO_MALLOC makes Eigen assert on any heap use while
+// (docs/background.md 5.2). EIGEN_RUNTIME_NO_MALLOC makes Eigen assert on any heap use while
 // set_is_malloc_allowed(false); the replaced operator new counts every C++ allocation.
 
 #define EIGEN_RUNTIME_NO_MALLOC

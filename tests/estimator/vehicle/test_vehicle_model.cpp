@@ -149,7 +149,7 @@ void differential_drive_force_gives_yaw() {
 }
 VEHICLE_TEST_FLOAT_AND_DOUBLE(differential_drive_force_gives_yaw)
 
-// (1)-(3) of method.md section 5, written out literally, for arbitrary forces and steer angles.
+// (1)-(3) of docs/method.md section 5, written out literally, for arbitrary forces and steer angles.
 template <typename Scalar>
 void matches_written_out_equations() {
   const VehicleParams<Scalar> params;

@@ -78,7 +78,7 @@ void steady_circle_gives_single_track_slip_angles() {
   EXPECT_NEAR(front_mean, alpha_f, 5e-5);
   EXPECT_NEAR(rear_mean, alpha_r, 5e-5);
 
-  // Per wheel against the exact geometric closed form of method.md section 5.
+  // Per wheel against the exact geometric closed form of docs/method.md section 5.
   const double tol = tolerance<Scalar>(1e-12, 2e-6);
   EXPECT_NEAR(static_cast<double>(slips.slip_angle[kFrontLeft]),
               steer - std::atan((vy + car.a * r) / (vx - 0.5 * car.tf * r)), tol);

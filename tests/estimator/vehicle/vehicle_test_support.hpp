@@ -75,7 +75,7 @@ inline SingleTrackSteadyState single_track_steady_state(const ReferenceCar& car,
 }
 
 // Longitudinal velocity of each wheel centre along its own heading, written out per wheel as in
-// method.md section 5 (FL, FR, RL, RR).
+// docs/method.md section 5 (FL, FR, RL, RR).
 inline double wheel_heading_speed(const ReferenceCar& car, int wheel, double vx, double vy, double r,
                                   double steer) {
   switch (wheel) {

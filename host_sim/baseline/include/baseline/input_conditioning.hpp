@@ -1,9 +1,9 @@
 #pragma once
 // A plain receive path for replaying an input log into an estimator on the host: E2E Profile 1 receiver
-// rules per input frame (can_matrix.md), qualifier and SNA checks per signal, the 50 ms timeout, and the
-// conversion to SI. It stands in for the firmware's RX monitors and conditioning, which are the product's;
-// the same path feeds the baseline and the reference run of the product's estimator, so their comparison
-// does not depend on it. Wheel speeds are taken as sent (the ESC's radius is assumed to be R_e).
+// rules per input frame (docs/can_interface.md 3), qualifier and SNA checks per signal, the 50 ms timeout,
+// and the conversion to SI. It stands in for the firmware's RX monitors and conditioning, which are the
+// product's; the same path feeds the baseline and the reference run of the product's estimator, so their
+// comparison does not depend on it. Wheel speeds are taken as sent (the ESC's radius is assumed to be R_e).
 
 #include <array>
 #include <cstddef>

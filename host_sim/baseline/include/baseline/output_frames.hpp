@@ -1,6 +1,6 @@
 #pragma once
-// Encodes an estimator step into the ECU's output frames (can_matrix.md: MUE_RoadFriction every step,
-// MUE_WheelMuLong and MUE_WheelMuLat every second step), through the generated codec and E2E Profile 1,
+// Encodes an estimator step into the ECU's output frames (docs/can_interface.md 2.2: MUE_RoadFriction every
+// step, MUE_WheelMuLong and MUE_WheelMuLat every second step), through the generated codec and E2E Profile 1,
 // so that mu_eval scores a replayed estimator exactly as it scores the ECU.
 
 #include <array>

@@ -1,5 +1,5 @@
 #pragma once
-// The baseline's tyre (method.md 3 and 7.2; the paper's comparison): the Magic Formula 2006 tyre whose
+// The baseline's tyre (docs/method.md 3 and 7.2; the paper's comparison): the Magic Formula 2006 tyre whose
 // road friction enters only through its friction scaling factors, LMUX = mu_x / mu_MF,x(Fz0) and
 // LMUY = mu_y / mu_MF,y(Fz0). LMUX and LMUY act on the peak D only and B = K / (C D) compensates, so the
 // slip stiffness does not move with mu: at small slip every mu predicts the same force, and mu becomes

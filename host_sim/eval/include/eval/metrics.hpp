@@ -1,5 +1,5 @@
 #pragma once
-// Scoring of one run: the published vehicle-level estimate against the scalar truth (lessons.md 4.3,
+// Scoring of one run: the published vehicle-level estimate against the scalar truth (docs/background.md 9.2,
 // issue 4 item 7). Pure functions over time series, so each metric can be checked on synthetic data.
 //
 // Time base. Every accepted MUE_RoadFriction frame stands for the interval up to the next frame, at most

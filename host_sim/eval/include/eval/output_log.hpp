@@ -1,5 +1,5 @@
 #pragma once
-// The ECU's output frames (can_matrix.md "Outputs", 0x300..0x310) read back from a candump log through the
+// The ECU's output frames (docs/can_interface.md 6, 0x300..0x310) read back from a candump log through the
 // generated codec, with the E2E Profile 1 receiver rules applied per frame: a frame the receiver rejects is
 // counted and not used, as a real consumer would discard it.
 

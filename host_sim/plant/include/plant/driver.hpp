@@ -1,6 +1,6 @@
 #pragma once
 // Drivers close the loop around the plant: once per plant step they read the truth and return the
-// command. ManoeuvreDriver composes the standard manoeuvres (lessons.md 4.2) from a speed profile, a
+// command. ManoeuvreDriver composes the standard manoeuvres (docs/background.md 9.1) from a speed profile, a
 // steering program (open loop or a path) and timed longitudinal events (braking, throttle and brake
 // pulses, coasting) that override the speed controller while they last.
 

@@ -68,7 +68,7 @@ struct LaneChangeGeometry {
   double side_offset;  // side-lane centre from the entry-lane centre [m]
   double exit_offset;  // exit-lane centre from the entry-lane centre [m]
 
-  // ISO 3888-2:2011 obstacle-avoidance track for a vehicle of this width, from memory (lessons.md 4.2
+  // ISO 3888-2:2011 obstacle-avoidance track for a vehicle of this width, from memory (docs/background.md 9.1
   // marks it [memory, verify]; the only verified fact is the 61 m total): sections 12 / 13.5 / 11 /
   // 12.5 / 12 m; lane widths 1.1 W + 0.25 (entry), W + 1 (side), 1.3 W + 0.25 m (exit, at least 3 m);
   // the side lane starts 1 m beside the entry lane; entry and exit lanes share their outer boundary.

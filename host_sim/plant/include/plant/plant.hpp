@@ -1,6 +1,6 @@
 #pragma once
 // The truth plant: a two-track vehicle with more degrees of freedom than the estimator's 3-DOF model
-// (design.md, "Truth plant"; method.md 7.2):
+// (docs/architecture.md 6.6; docs/method.md 7.2):
 //   * planar body motion x, y, yaw, vx, vy, yaw rate, with aerodynamic drag;
 //   * roll and pitch modes of the body (second order, stiffness and damping) that carry the load transfer;
 //   * four wheel-spin equations J dw/dt = T_drive - T_brake - R Fx - T_rr, with the brake torque

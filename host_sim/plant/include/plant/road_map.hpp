@@ -27,7 +27,7 @@ struct RoadSegment {
   std::optional<est::RoadId> road_class;
 };
 
-// The typical road (method.md 1.3, the paper's six) whose Burckhardt peak is nearest to mu.
+// The typical road (docs/method.md 1.3, the paper's six) whose Burckhardt peak is nearest to mu.
 est::RoadId nearest_typical_road(double mu);
 
 class RoadMap {

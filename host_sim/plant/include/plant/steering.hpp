@@ -60,7 +60,7 @@ class SineSteer final : public SteeringProgram {
   double cycles_;
 };
 
-// FMVSS 126 sine with dwell (49 CFR 571.126 S7.9; values from memory, lessons.md 4.2 marks them
+// FMVSS 126 sine with dwell (49 CFR 571.126 S7.9; values from memory, docs/background.md 9.1 marks them
 // [memory, verify]): a 0.7 Hz sine that, at its second peak (three quarters of a period), holds -amplitude
 // for 500 ms, then completes the last quarter back to zero. The sign of amplitude sets the first direction.
 class SineWithDwell final : public SteeringProgram {

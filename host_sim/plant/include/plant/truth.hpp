@@ -8,7 +8,7 @@
 
 namespace mu::sim {
 
-// How the tyre forces on a road of friction mu_road are produced (design.md, "Truth plant").
+// How the tyre forces on a road of friction mu_road are produced (docs/architecture.md 6.6).
 enum class RoadMode {
   kConsistent,  // (a) F = (mu_road / mu_MF(Fz)) F_MF: the estimator's equal-ratio assumption holds exactly
   kLmuScaled,   // (b) Magic Formula with LMUX / LMUY scaled: the peak moves, the slip stiffness does not

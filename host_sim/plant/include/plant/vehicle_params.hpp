@@ -1,5 +1,5 @@
 #pragma once
-// Parameters of the truth plant: a C-class car as in method.md section 5 (CarSim C-class numbers), with
+// Parameters of the truth plant: a C-class car as in docs/method.md section 5 (CarSim C-class numbers), with
 // the degrees of freedom the estimator does not have (roll and pitch modes, wheel spin, contact-patch
 // relaxation, low-speed tyre damping, rolling resistance, drag).
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The ECU's input frames (can_matrix.md, "Inputs") as the simulated ESC, SAS, PT and INS send them: physical
+// The ECU's input frames (docs/can_interface.md 5) as the simulated ESC, SAS, PT and INS send them: physical
 // readings in, encoded and E2E-protected CAN frames out, with the content and protection faults the fault
 // injector asks for.
 

@@ -111,8 +111,8 @@ class CmsdkUart final : public hal::SerialLink {
   volatile std::uint32_t tx_bytes_ = 0;
 };
 
-// UART0 of the MPS2 board (QEMU's first -serial): RX = IRQ 0, TX = IRQ 1 (ecosystem.md 7.2). Its interrupt
-// handlers are defined with the driver.
+// UART0 of the MPS2 board (QEMU's first -serial): RX = IRQ 0, TX = IRQ 1 (docs/background.md 7.1). Its
+// interrupt handlers are defined with the driver.
 inline constexpr CmsdkUart::Instance kUart0{0x40004000u, 0u, 1u};
 CmsdkUart& uart0();
 

@@ -3,9 +3,9 @@
 // at SYSCLK, read as an up-counter. A 32-bit counter needs no interrupt to extend it, so a reading is one
 // register load and differences are right modulo 2^32 (171 s at 25 MHz).
 //
-// The core's DWT cycle counter would be the usual choice, but QEMU does not model it (ecosystem.md 7.5).
-// Under QEMU -icount shift=0 one instruction takes 1 ns of virtual time, so one count of this 25 MHz
-// timer is 40 instructions.
+// The core's DWT cycle counter would be the usual choice, but QEMU does not model it
+// (docs/background.md 7.3). Under QEMU -icount shift=0 one instruction takes 1 ns of virtual time, so one
+// count of this 25 MHz timer is 40 instructions.
 
 #include <cstdint>
 
