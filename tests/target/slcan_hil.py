@@ -13,11 +13,12 @@ time and records every frame the ECU sends back. The returned frames are checked
     whole counter cycle in a row would alias, and would show in the rates below);
   * the schedule is alive: each of the five output frames at no less than --min-rate of its nominal rate.
     This one does depend on QEMU's pacing: without -icount the core runs on the host's time, and ticks
-    that a loaded host delays by half a tick or more are dropped (by design: the ECU skips, it does not
+    that a loaded host delays by a whole tick or more are dropped (by design: the ECU skips, it does not
     bunch), each with the frames released on it. It is a floor, not the schedule: the exact schedule and
     the estimate are verified frame by frame in the deterministic replay HIL (target_hil.py).
 The ECU's last MUE_RoadFriction is printed next to the host replay's of the same log. It is not a pass
-criterion: under QEMU's real time it differs from run to run (README, Known limits).
+criterion: the frames reach the ECU on the host's real time, at a phase against the ECU's 10 ms step grid
+that differs from run to run, and the estimate depends on that phase (README, Known limits: Timing).
 """
 import argparse
 import pathlib
