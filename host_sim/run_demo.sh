@@ -51,4 +51,6 @@ done
 
 echo "=== results (mu_eval) ==="
 "$bin/host_sim/eval_tools/mu_eval" --out-dir "$out" "${eval_args[@]}"
-echo "tables: $out/results.md, $out/results.csv; plots: $out/plots/"
+# The README's results table: the ECU's rows only, by car.
+python3 host_sim/eval_tools/ecu_results_table.py "$out/results.csv" --cars "${cars[@]}" >"$out/results_ecu.md"
+echo "tables: $out/results.md, $out/results.csv, the README's table $out/results_ecu.md; plots: $out/plots/"

@@ -9,19 +9,26 @@
 namespace mu::fw {
 namespace {
 
-constexpr std::uint32_t kEstimatorPeriodMs = 10;
+// The inputs' sampling cycle (all six input frames share it, docs/can_interface.md).
+constexpr std::uint32_t kInputCycleMs = can::ESC_WheelSpeeds_F::kCycleTimeMs;
 constexpr std::uint32_t kDiagnosticsPeriodMs = can::MUE_Diagnostics::kCycleTimeMs;
+// A cycle that has not completed this long after the previous step (a frame lost or late) is stepped
+// with the samples that are there; the missing frame's last value stays in use until it times out.
+constexpr std::int64_t kIncompleteCycleStepUs = 3 * kInputCycleMs * 1000 / 2;
 
 // A task must complete before its next release.
 constexpr TaskConfig task(std::uint32_t period_ms, std::uint32_t offset_ms) {
   return TaskConfig{period_ms, offset_ms, period_ms * 1000u};
 }
 
-// The estimator owns the ticks 0 mod 10 (after that tick's drain); each output frame gets a tick of its
-// own in between, 0x300 right after the step so that its latency is one tick.
+// The estimator is released every tick, after the drain, and steps when the inputs' cycle is complete,
+// so its steps follow the senders' phase instead of the ECU's: a step on a fixed grid that fell between
+// the frames of one cycle read some signals of that cycle and some of the one before (at paper_straight_
+// 35kph's frame phases the mean estimate moved between 0.641 and 0.717). It must finish within the
+// cycle. Each output frame keeps a tick of its own.
 constexpr std::array<TaskConfig, kEcuTaskCount> kTaskTable = {
     task(1, 0),                                          // kRxDrain
-    task(kEstimatorPeriodMs, 0),                         // kEstimator
+    TaskConfig{1, 0, kInputCycleMs * 1000u},             // kEstimator
     task(can::MUE_RoadFriction::kCycleTimeMs, 1),        // kTxRoadFriction
     task(can::MUE_WheelMuLong::kCycleTimeMs, 3),         // kTxWheelMuLong
     task(can::MUE_WheelMuLat::kCycleTimeMs, 5),          // kTxWheelMuLat
@@ -66,6 +73,7 @@ Ecu::Ecu(hal::CanPort& port, const hal::Clock& clock, const hal::CycleCounter& c
 void Ecu::tick(std::int64_t release_us) {
   if (!started_) {
     rx_.start(release_us);
+    last_step_grid_us_ = release_us;
     started_ = true;
   }
   scheduler_.tick(release_us, clock_.now_us(), *this);
@@ -104,7 +112,7 @@ void Ecu::drain(std::int64_t grid_us) {
   const std::int64_t drain_start_us = clock_.now_us();
   std::size_t taken = 0;
   while (taken < kMaxFramesPerDrain && next_frame_due(grid_us, drain_start_us)) {
-    rx_.receive(next_frame_.frame, grid_us);
+    rx_.receive(next_frame_.frame, grid_us, next_frame_.timestamp_us);
     holding_frame_ = false;
     ++taken;
   }
@@ -139,7 +147,11 @@ void Ecu::run_estimator(std::int64_t grid_us) {
     refresh_diagnostics();
     return;
   }
-  const est::EstimatorInputs<float> inputs = condition(rx_.snapshot(), step_dt(grid_us));
+  if (!rx_.cycle_complete() && grid_us - last_step_grid_us_ < kIncompleteCycleStepUs) {
+    return;
+  }
+  last_step_grid_us_ = grid_us;
+  const est::EstimatorInputs<float> inputs = condition(rx_.snapshot(), step_dt(sample_time(grid_us)));
   const std::uint32_t start = cycles_.now();
   const Estimate& estimate = estimator_.step(inputs);
   const std::uint32_t step_cycles = cycles_.now() - start;
@@ -154,11 +166,21 @@ void Ecu::run_estimator(std::int64_t grid_us) {
   refresh_diagnostics();
 }
 
-// dt between the steps' grid times; the first step has no predecessor and takes the nominal period.
-float Ecu::step_dt(std::int64_t grid_us) {
-  const std::int64_t gap_us = grid_us - last_step_us_;
+// When the step's inputs were sampled: the latest stamp of the cycle's frames, neither before the previous
+// step's sample nor after this step (a port on a clock that runs ahead); the grid time without frames.
+std::int64_t Ecu::sample_time(std::int64_t grid_us) {
+  const std::int64_t latest_us = rx_.take_cycle(grid_us);
+  if (stepped_ && latest_us < last_sample_us_) {
+    return last_sample_us_;
+  }
+  return latest_us > grid_us ? grid_us : latest_us;
+}
+
+// dt between the steps' samples; the first step has no predecessor and takes the nominal period.
+float Ecu::step_dt(std::int64_t sample_us) {
+  const std::int64_t gap_us = sample_us - last_sample_us_;
   const bool measured = stepped_;
-  last_step_us_ = grid_us;
+  last_sample_us_ = sample_us;
   stepped_ = true;
   if (!measured) {
     return nominal_dt_;

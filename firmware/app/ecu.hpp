@@ -45,7 +45,8 @@ class Ecu final : private TaskRunner {
   void drain(std::int64_t grid_us);
   bool next_frame_due(std::int64_t grid_us, std::int64_t drain_start_us);
   void run_estimator(std::int64_t grid_us);
-  float step_dt(std::int64_t grid_us);
+  std::int64_t sample_time(std::int64_t grid_us);
+  float step_dt(std::int64_t sample_us);
   void send_diagnostics();
   void refresh_diagnostics();
 
@@ -62,7 +63,8 @@ class Ecu final : private TaskRunner {
   EcuDiagnostics diagnostics_{};
   hal::RxFrame next_frame_{};  // taken from the port, stamped after the grid time of the tick that took it
   bool holding_frame_ = false;
-  std::int64_t last_step_us_ = 0;
+  std::int64_t last_step_grid_us_ = 0;
+  std::int64_t last_sample_us_ = 0;
   bool stepped_ = false;
   bool started_ = false;
 };

@@ -35,7 +35,7 @@ void RxInputs::start(std::int64_t now_us) {
   }
 }
 
-void RxInputs::receive(const hal::CanFrame& frame, std::int64_t now_us) {
+void RxInputs::receive(const hal::CanFrame& frame, std::int64_t now_us, std::int64_t stamp_us) {
   if (frame.is_error()) {
     saturating_increment(error_frames_);
     return;
@@ -46,22 +46,22 @@ void RxInputs::receive(const hal::CanFrame& frame, std::int64_t now_us) {
   }
   switch (frame.id) {
     case can::ESC_WheelSpeeds_F::kFrameId:
-      take<can::ESC_WheelSpeeds_F>(InputFrame::kWheelsFront, front_, frame, now_us);
+      take<can::ESC_WheelSpeeds_F>(InputFrame::kWheelsFront, front_, frame, now_us, stamp_us);
       break;
     case can::ESC_WheelSpeeds_R::kFrameId:
-      take<can::ESC_WheelSpeeds_R>(InputFrame::kWheelsRear, rear_, frame, now_us);
+      take<can::ESC_WheelSpeeds_R>(InputFrame::kWheelsRear, rear_, frame, now_us, stamp_us);
       break;
     case can::ESC_VehicleDynamics::kFrameId:
-      take<can::ESC_VehicleDynamics>(InputFrame::kVehicleDynamics, dynamics_, frame, now_us);
+      take<can::ESC_VehicleDynamics>(InputFrame::kVehicleDynamics, dynamics_, frame, now_us, stamp_us);
       break;
     case can::SAS_SteeringWheel::kFrameId:
-      take<can::SAS_SteeringWheel>(InputFrame::kSteering, steering_, frame, now_us);
+      take<can::SAS_SteeringWheel>(InputFrame::kSteering, steering_, frame, now_us, stamp_us);
       break;
     case can::PT_WheelTorques::kFrameId:
-      take<can::PT_WheelTorques>(InputFrame::kWheelTorques, torques_, frame, now_us);
+      take<can::PT_WheelTorques>(InputFrame::kWheelTorques, torques_, frame, now_us, stamp_us);
       break;
     case can::INS_Velocity::kFrameId:
-      take<can::INS_Velocity>(InputFrame::kInsVelocity, ins_, frame, now_us);
+      take<can::INS_Velocity>(InputFrame::kInsVelocity, ins_, frame, now_us, stamp_us);
       break;
     default:
       saturating_increment(ignored_frames_);
@@ -70,11 +70,17 @@ void RxInputs::receive(const hal::CanFrame& frame, std::int64_t now_us) {
 }
 
 template <typename Message, typename Content>
-void RxInputs::take(InputFrame frame, Content& content, const hal::CanFrame& can_frame, std::int64_t now_us) {
+void RxInputs::take(InputFrame frame, Content& content, const hal::CanFrame& can_frame, std::int64_t now_us,
+                    std::int64_t stamp_us) {
   RxMonitor& monitor = monitors_[index_of(frame)];
   if (!monitor.check_frame(can_frame.data.data(), can_frame.len, now_us)) {
     return;
   }
+  in_cycle_[index_of(frame)] = true;
+  if (!cycle_has_frame_ || stamp_us > cycle_latest_stamp_us_) {
+    cycle_latest_stamp_us_ = stamp_us;
+  }
+  cycle_has_frame_ = true;
   // The E2E check has confirmed the length, so the unpack cannot fail.
   typename Message::Raw raw{};
   static_cast<void>(Message::unpack(raw, can_frame.data.data(), can_frame.len));
@@ -130,6 +136,27 @@ void RxInputs::note_implausible(std::uint16_t input_faults) {
       monitors_[index_of(carrier.frame)].note_implausible();
     }
   }
+}
+
+bool RxInputs::cycle_complete() const {
+  bool any_alive = false;
+  for (std::size_t i = 0; i < kInputFrameCount; ++i) {
+    if (!is_required(static_cast<InputFrame>(i)) || !monitors_[i].has_data()) {
+      continue;
+    }
+    if (!in_cycle_[i]) {
+      return false;
+    }
+    any_alive = true;
+  }
+  return any_alive;
+}
+
+std::int64_t RxInputs::take_cycle(std::int64_t no_frame_us) {
+  const std::int64_t latest_us = cycle_has_frame_ ? cycle_latest_stamp_us_ : no_frame_us;
+  in_cycle_.fill(false);
+  cycle_has_frame_ = false;
+  return latest_us;
 }
 
 bool RxInputs::waiting_for_required() const {

@@ -45,13 +45,22 @@ class RxInputs {
   RxInputs();
 
   void start(std::int64_t now_us);
-  // One frame from the port. Frames that are not one of the six inputs (other IDs, extended, RTR, FD)
-  // are ignored and counted; error frames are counted apart.
-  void receive(const hal::CanFrame& frame, std::int64_t now_us);
+  // One frame from the port, taken at `now_us`, stamped `stamp_us` by the port (its reception time, or
+  // its hand-over time for a port that cannot tell). Frames that are not one of the six inputs (other IDs,
+  // extended, RTR, FD) are ignored and counted; error frames are counted apart.
+  void receive(const hal::CanFrame& frame, std::int64_t now_us, std::int64_t stamp_us);
+  void receive(const hal::CanFrame& frame, std::int64_t now_us) { receive(frame, now_us, now_us); }
   // Deadline monitoring of every input; after each drain.
   void update(std::int64_t now_us);
 
   InputSnapshot snapshot() const;
+
+  // The sampling cycle of the inputs: every required frame that is still alive has delivered an accepted
+  // frame since the last take_cycle(), so one step can read one sample of each and none twice.
+  bool cycle_complete() const;
+  // Starts the next cycle; returns the latest stamp among the frames accepted in this one, or
+  // `no_frame_us` when none was.
+  std::int64_t take_cycle(std::int64_t no_frame_us);
 
   // A required frame has not been received yet and its first-reception window is still open.
   bool waiting_for_required() const;
@@ -79,7 +88,8 @@ class RxInputs {
   }
 
   template <typename Message, typename Content>
-  void take(InputFrame frame, Content& content, const hal::CanFrame& can_frame, std::int64_t now_us);
+  void take(InputFrame frame, Content& content, const hal::CanFrame& can_frame, std::int64_t now_us,
+            std::int64_t stamp_us);
 
   std::array<RxMonitor, kInputFrameCount> monitors_;
   WheelPairContent front_{};
@@ -88,6 +98,9 @@ class RxInputs {
   SteeringContent steering_{};
   TorqueContent torques_{};
   InsContent ins_{};
+  std::array<bool, kInputFrameCount> in_cycle_{};  // accepted since the last take_cycle()
+  bool cycle_has_frame_ = false;
+  std::int64_t cycle_latest_stamp_us_ = 0;
   std::uint32_t ignored_frames_ = 0;
   std::uint32_t error_frames_ = 0;
 };

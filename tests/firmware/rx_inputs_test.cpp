@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "frames.hpp"
 
 namespace mu::fw {
@@ -108,6 +110,42 @@ TEST_F(RxInputsTest, RejectedFrameKeepsTheLastAcceptedValues) {
   EXPECT_FALSE(rx.snapshot().yaw_rate.usable);
   EXPECT_FALSE(rx.snapshot().long_accel.usable);
   EXPECT_TRUE(rx.snapshot().wheel_speed[0].usable);  // the other frames kept arriving
+}
+
+// The inputs' sampling cycle: complete once every alive required frame has been accepted since the last
+// take_cycle() (the optional ones do not gate it), with the latest stamp of the cycle's frames.
+TEST_F(RxInputsTest, ACycleIsCompleteWhenEveryAliveRequiredFrameIsIn) {
+  feed(VehicleSignals{}, 0);  // every input alive
+  static_cast<void>(rx.take_cycle(0));
+  stream.enabled[InputStream::kTorques] = false;
+  stream.enabled[InputStream::kIns] = false;
+  const std::vector<hal::CanFrame> frames = stream.frames(VehicleSignals{});
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    EXPECT_FALSE(rx.cycle_complete()) << "before frame " << i;
+    rx.receive(frames[i], 10 * kMs, static_cast<std::int64_t>(10000 + 100 * i));
+  }
+  EXPECT_TRUE(rx.cycle_complete());
+  EXPECT_EQ(rx.take_cycle(-1), 10000 + 100 * static_cast<std::int64_t>(frames.size() - 1));
+  EXPECT_FALSE(rx.cycle_complete());
+  EXPECT_EQ(rx.take_cycle(-1), -1);  // no frame in the new cycle
+}
+
+// A frame the E2E check rejects brings no sample; a required frame that has timed out no longer gates the
+// cycle, so the others keep the estimator stepping (Degraded) instead of stopping it.
+TEST_F(RxInputsTest, RejectedFramesDoNotCountAndTimedOutOnesDoNotGate) {
+  feed(VehicleSignals{}, 0);
+  static_cast<void>(rx.take_cycle(0));
+  stream.enabled[InputStream::kSteering] = false;
+  hal::CanFrame bad = test::make_frame<can::SAS_SteeringWheel>(test::steering_raw(VehicleSignals{}), 1);
+  bad.data[0] = static_cast<std::uint8_t>(bad.data[0] ^ 0xFFu);
+  feed(VehicleSignals{}, 10);
+  rx.receive(bad, 10 * kMs);
+  EXPECT_FALSE(rx.cycle_complete());
+  for (std::int64_t t = 20; t <= 60; t += 10) {
+    feed(VehicleSignals{}, t);
+  }
+  ASSERT_FALSE(rx.monitor(InputFrame::kSteering).has_data());
+  EXPECT_TRUE(rx.cycle_complete());
 }
 
 TEST_F(RxInputsTest, InvalidContentReachesTheSnapshotAndTheCode) {

@@ -188,6 +188,54 @@ TEST_F(ReplayPipeline, LateTicksSendTheFramesOfOnTimeTicks) {
   }
 }
 
+// The log behind a foreign frame (an ID the ECU ignores) `lead_us` before its first record: the ECU's
+// tick grid starts there, so the inputs arrive at another phase against the ticks.
+std::string with_ticks_starting_earlier(const std::string& log, std::int64_t lead_us) {
+  const std::vector<canlog::LogRecord> records = read_records(log);
+  constexpr std::int64_t kShiftUs = 1000000;  // keeps the leading frame's time positive
+  canlog::LogRecord lead = records.front();
+  lead.time_us += kShiftUs - lead_us;
+  lead.frame.id = 0x7FF;
+  std::string shifted;
+  char line[canlog::kMaxFormattedLength];
+  shifted.append(line, canlog::format_line(lead, line, sizeof line));
+  for (canlog::LogRecord record : records) {
+    record.time_us += kShiftUs;
+    shifted.append(line, canlog::format_line(record, line, sizeof line));
+  }
+  return shifted;
+}
+
+// The status and mu_peak of every estimator step.
+std::vector<std::pair<int, float>> step_estimates(const std::string& log) {
+  hal::MemoryByteSource source(log.data(), log.size());
+  hal::test::StringSink sink;
+  std::vector<std::pair<int, float>> steps;
+  static_cast<void>(replay_log(source, sink, nullptr, est::Calibration<float>{}, hal::ReplayOptions{}, {},
+                               TickDisturbances{}, [&](std::int64_t, const fw::Ecu& ecu) {
+                                 const est::EstimatorOutput<float>& out = ecu.estimator().output();
+                                 steps.emplace_back(static_cast<int>(out.status), out.mu_peak);
+                               }));
+  return steps;
+}
+
+// The steps follow the inputs' cycle, not the tick grid: whatever the phase of the frames against the
+// ticks, every step reads one complete cycle of samples and the estimator computes the same (a step on
+// the 10 ms grid that fell between a cycle's frames mixed two cycles: at these phases the mean estimate
+// of paper_straight_35kph moved between 0.641 and 0.717).
+TEST_F(ReplayPipeline, StepsDoNotDependOnTheInputsPhaseAgainstTheTicks) {
+  const std::vector<std::pair<int, float>> reference = step_estimates(with_ticks_starting_earlier(*log_, 0));
+  ASSERT_GT(reference.size(), 100U);
+  for (const std::int64_t lead_us : {500, 1000, 2300, 4500, 7700, 9900}) {
+    // The log's tail after its last frame is stepped on the ticks' grid: compare while the inputs come.
+    std::vector<std::pair<int, float>> shifted = step_estimates(with_ticks_starting_earlier(*log_, lead_us));
+    shifted.resize(std::min(shifted.size(), reference.size() - 80));
+    std::vector<std::pair<int, float>> head = reference;
+    head.resize(shifted.size());
+    EXPECT_TRUE(shifted == head) << "ticks starting " << lead_us << " us earlier";
+  }
+}
+
 // One tick in a hundred lost (a missed wake-up; the estimator step due in it is skipped and the next one
 // spans 20 ms), with and without late ticks: the estimate stays within 0.01 of the undisturbed replay, at
 // the end and on average over the log.
@@ -229,7 +277,7 @@ TEST_F(ReplayPipeline, ALogWithAnEpochSizedGapIsReplayedInBoundedTime) {
   }
 }
 
-// mu_ecu --trace: one row per estimator step, at the estimator's 10 ms cycle, every row as wide as the
+// mu_ecu --trace: one row per estimator step, at the inputs' 10 ms cycle, every row as wide as the
 // header, and the pre-estimated speed of a car driving forward in it.
 TEST_F(ReplayPipeline, TraceHasOneRowPerEstimatorStepOnItsCycle) {
   std::FILE* file = std::tmpfile();
@@ -249,8 +297,11 @@ TEST_F(ReplayPipeline, TraceHasOneRowPerEstimatorStepOnItsCycle) {
   ASSERT_TRUE(written);
   EXPECT_EQ(sink.text, *output_);  // observing changes nothing
   ASSERT_EQ(times.size(), summary.diagnostics.estimator_steps);
+  // While the inputs come, a step per input cycle; after the log's last frame, an incomplete cycle is
+  // stepped 15 ms after the previous step.
+  const std::int64_t last_input_us = read_records(*log_).back().time_us;
   for (std::size_t i = 1; i < times.size(); ++i) {
-    ASSERT_EQ(times[i] - times[i - 1], 10000) << "step " << i;
+    ASSERT_EQ(times[i] - times[i - 1], times[i] <= last_input_us ? 10000 : 15000) << "step " << i;
   }
 
   std::rewind(file);

@@ -75,9 +75,11 @@ def mutate(lines, rng, duration):
 
 def run(command, timeout):
     started = time.monotonic()
+    # One pipe for both streams: a tool's buffered stdout may be flushed in the middle of a UTF-8
+    # character with a stderr line in between (mu_eval's table has en dashes), so decode leniently.
     try:
         result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                                timeout=timeout)
+                                errors="backslashreplace", timeout=timeout)
     except subprocess.TimeoutExpired:
         return None, timeout
     return result, time.monotonic() - started

@@ -17,8 +17,11 @@ time and records every frame the ECU sends back. The returned frames are checked
     bunch), each with the frames released on it. It is a floor, not the schedule: the exact schedule and
     the estimate are verified frame by frame in the deterministic replay HIL (target_hil.py).
 The ECU's last MUE_RoadFriction is printed next to the host replay's of the same log. It is not a pass
-criterion: the frames reach the ECU on the host's real time, at a phase against the ECU's 10 ms step grid
-that differs from run to run, and the estimate depends on that phase (README, Known limits: Timing).
+criterion yet: the estimator steps per input cycle, so the frames' phase against the ticks no longer
+matters, and most runs end within 0.006 of the replay, but QEMU without -icount runs the core on a shared
+host (every run overruns: the last MUE_Diagnostics, printed too, saturates MUE_TaskOverruns at 255 and
+MUE_StepTimeMax at 4095 us), and about one run in four ends 0.07 lower. The cause of those is not isolated
+(README, Known limits: Timing).
 """
 import argparse
 import pathlib
@@ -53,6 +56,16 @@ def last_road_friction(lines):
             status = re.search(r"MUE_Status=(\S+)", line).group(1)
             mu = re.search(r"MUE_MuPeak=(\S+)", line).group(1)
             return status, mu
+    return None, None
+
+
+def last_timing_faults(lines):
+    """MUE_TaskOverruns and MUE_StepTimeMax of the ECU's last MUE_Diagnostics."""
+    for line in reversed(lines):
+        if " 0x310 " in line:
+            overruns = re.search(r"MUE_TaskOverruns=(\S+)", line).group(1)
+            step_time = re.search(r"MUE_StepTimeMax=(\S+ \S+)", line).group(1)
+            return overruns, step_time
     return None, None
 
 
@@ -118,6 +131,8 @@ def main():
     host_status, host_mu = last_road_friction(host_lines)
     print(f"last MUE_RoadFriction (reported, not checked): slcan status {target_status} mu {target_mu}; "
           f"host replay status {host_status} mu {host_mu}")
+    overruns, step_time = last_timing_faults(lines)
+    print(f"last MUE_Diagnostics: MUE_TaskOverruns {overruns}, MUE_StepTimeMax {step_time}")
     if target_status is None:
         failures.append("no MUE_RoadFriction came back")
 
