@@ -50,23 +50,16 @@ def e2e_verdicts(lines):
     return verdicts
 
 
-def last_road_friction(lines):
+def last_signals(lines, frame_id, patterns):
+    """The values of the last `frame_id` line of mu_decode's output, one per regex (a group each)."""
     for line in reversed(lines):
-        if " 0x300 " in line:
-            status = re.search(r"MUE_Status=(\S+)", line).group(1)
-            mu = re.search(r"MUE_MuPeak=(\S+)", line).group(1)
-            return status, mu
-    return None, None
+        if f" {frame_id} " in line:
+            return tuple(re.search(pattern, line).group(1) for pattern in patterns)
+    return (None,) * len(patterns)
 
 
-def last_timing_faults(lines):
-    """MUE_TaskOverruns and MUE_StepTimeMax of the ECU's last MUE_Diagnostics."""
-    for line in reversed(lines):
-        if " 0x310 " in line:
-            overruns = re.search(r"MUE_TaskOverruns=(\S+)", line).group(1)
-            step_time = re.search(r"MUE_StepTimeMax=(\S+ \S+)", line).group(1)
-            return overruns, step_time
-    return None, None
+ROAD_FRICTION = ("0x300", (r"MUE_Status=(\S+)", r"MUE_MuPeak=(\S+)"))
+TIMING_FAULTS = ("0x310", (r"MUE_TaskOverruns=(\S+)", r"MUE_StepTimeMax=(\S+ \S+)"))
 
 
 def main():
@@ -127,11 +120,11 @@ def main():
 
     subprocess.run([str(args.mu_ecu), "--quiet", "--replay", str(args.log), "--out", str(host_out)], check=True)
     _, host_lines, _ = decode(args.mu_decode, host_out)
-    target_status, target_mu = last_road_friction(lines)
-    host_status, host_mu = last_road_friction(host_lines)
+    target_status, target_mu = last_signals(lines, *ROAD_FRICTION)
+    host_status, host_mu = last_signals(host_lines, *ROAD_FRICTION)
     print(f"last MUE_RoadFriction (reported, not checked): slcan status {target_status} mu {target_mu}; "
           f"host replay status {host_status} mu {host_mu}")
-    overruns, step_time = last_timing_faults(lines)
+    overruns, step_time = last_signals(lines, *TIMING_FAULTS)
     print(f"last MUE_Diagnostics: MUE_TaskOverruns {overruns}, MUE_StepTimeMax {step_time}")
     if target_status is None:
         failures.append("no MUE_RoadFriction came back")
