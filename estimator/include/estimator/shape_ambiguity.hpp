@@ -7,8 +7,9 @@
 // road whose curve is Burckhardt road r scaled to its peak, F = mu_r Bbar_r(s) Fz with
 // Bbar_r = mu_B,r(s) / mu_B,r,peak, so mu_r = mu Fbar_MF(s) / Bbar_r(s). Near the peak every shape
 // gives the same mu; at a few percent of slip the Burckhardt curves of snow and ice rise three to six
-// times faster than the tyre's (docs/method.md 1.4: the equal ratio holds within ~5 % only among the
-// asphalt and concrete curves and between wet asphalt and wet cobblestone). No data at one operating
+// times faster than the tyre's (docs/method.md 1.4: the equal ratio holds within ~5 % only between dry
+// asphalt and dry concrete and between wet asphalt and wet cobblestone; dry concrete against wet asphalt
+// is 21 % off at 1 % slip). No data at one operating
 // point can tell the shapes apart, so the published bounds cover every shape that is consistent with
 // itself: road r's alternative counts only when mu_r is closer to r's own peak than to any other
 // typical road's (a dry-asphalt shape does not describe a road of peak 0.3). The estimate itself stays

@@ -8,10 +8,10 @@
 //   W0(m) = 0, W0(c) = 2, Wi = 1 / (2n), spread sqrt(n + lambda) = sqrt(n).
 // Every weight is non-negative, so the sampled covariances are sums of positive semi-definite terms
 // and cannot lose definiteness by cancellation; float32 is safe. The widely copied alpha = 1e-3 gives
-// W0(m) = 1 - 1/alpha^2 ~ -1e6 for n = 8: two sums of size 1e6 cancel to O(1), which leaves no
-// significant digit in float32 (docs/background.md 8.2). kappa = 3 - n would match the Gaussian fourth
-// moment, but for n = 8 it makes W0 = -5/3 < 0; the friction measurement is linear in mu for fixed
-// inputs, so higher moments buy nothing and the sign of the weights matters more.
+// W0(m) = 1 - 1/alpha^2 ~ -1e6: two sums of size 1e6 cancel to O(1), which leaves no significant digit
+// in float32 (docs/background.md 8.2). kappa = 3 - n would match the Gaussian fourth moment, but for the
+// friction filter's n = 10 it makes W0 = 1 - n/3 = -7/3 < 0; the friction measurement is linear in mu for
+// fixed inputs, so higher moments buy nothing and the sign of the weights matters more.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
