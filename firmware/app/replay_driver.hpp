@@ -17,39 +17,30 @@
 
 namespace mu::fw {
 
-template <typename TickFunction>
-void replay_until_finished(hal::ReplayPort& port, TickFunction&& tick) {
-  for (; port.has_records() && !port.finished() && !port.output_failed(); port.advance(Ecu::kTickPeriodUs)) {
-    tick(port.clock().now_us());
-  }
-}
-
 // One tick's disturbance: how late it comes, or that it does not come at all.
 struct TickDisturbance {
   std::int64_t late_us = 0;  // 0 <= late_us < Ecu::kTickPeriodUs
   bool skipped = false;
 };
 
-// Steps to each grid point first, where the log's end is judged as in the loop above, then on by the
-// tick's lateness: the port may jump its clock over a discontinuity in the log (by whole ticks), and the
-// grid moves with it. The first tick is on time: it sets the grid.
+// The log's end is judged on each grid point; the tick then comes its lateness after it. Stepping from
+// grid point to grid point, not to absolute times, keeps the grid with the port's clock when it jumps a
+// discontinuity in the log (by whole ticks). The first tick is on time: it sets the grid.
 template <typename TickFunction, typename DisturbanceFunction>
 void replay_until_finished(hal::ReplayPort& port, TickFunction&& tick, DisturbanceFunction&& disturb) {
-  std::int64_t period_us = 0;  // none before the first tick
-  std::int64_t previous_lateness_us = 0;
-  while (port.has_records() && !port.output_failed()) {
-    port.advance(period_us - previous_lateness_us);
-    if (port.finished()) {
-      break;
-    }
-    const TickDisturbance disturbance = period_us == 0 ? TickDisturbance{} : disturb();
+  for (bool first = true; port.has_records() && !port.finished() && !port.output_failed(); first = false) {
+    const TickDisturbance disturbance = first ? TickDisturbance{} : disturb();
     port.advance(disturbance.late_us);
-    previous_lateness_us = disturbance.late_us;
-    period_us = Ecu::kTickPeriodUs;
     if (!disturbance.skipped) {
       tick(port.clock().now_us() - disturbance.late_us);
     }
+    port.advance(Ecu::kTickPeriodUs - disturbance.late_us);
   }
+}
+
+template <typename TickFunction>
+void replay_until_finished(hal::ReplayPort& port, TickFunction&& tick) {
+  replay_until_finished(port, tick, [] { return TickDisturbance{}; });
 }
 
 }  // namespace mu::fw

@@ -1,5 +1,7 @@
 #include "app/rx_inputs.hpp"
 
+#include <algorithm>
+
 #include "app/saturating.hpp"
 #include "estimator/input_guard.hpp"
 
@@ -76,11 +78,10 @@ void RxInputs::take(InputFrame frame, Content& content, const hal::CanFrame& can
   if (!monitor.check_frame(can_frame.data.data(), can_frame.len, now_us)) {
     return;
   }
-  in_cycle_[index_of(frame)] = true;
-  if (!cycle_has_frame_ || stamp_us > cycle_latest_stamp_us_) {
+  if (!cycle_has_frame() || stamp_us > cycle_latest_stamp_us_) {
     cycle_latest_stamp_us_ = stamp_us;
   }
-  cycle_has_frame_ = true;
+  in_cycle_[index_of(frame)] = true;
   // The E2E check has confirmed the length, so the unpack cannot fail.
   typename Message::Raw raw{};
   static_cast<void>(Message::unpack(raw, can_frame.data.data(), can_frame.len));
@@ -152,10 +153,13 @@ bool RxInputs::cycle_complete() const {
   return any_alive;
 }
 
+bool RxInputs::cycle_has_frame() const {
+  return std::any_of(in_cycle_.begin(), in_cycle_.end(), [](bool in) { return in; });
+}
+
 std::int64_t RxInputs::take_cycle(std::int64_t no_frame_us) {
-  const std::int64_t latest_us = cycle_has_frame_ ? cycle_latest_stamp_us_ : no_frame_us;
+  const std::int64_t latest_us = cycle_has_frame() ? cycle_latest_stamp_us_ : no_frame_us;
   in_cycle_.fill(false);
-  cycle_has_frame_ = false;
   return latest_us;
 }
 

@@ -87,6 +87,8 @@ class RxInputs {
     return false;
   }
 
+  bool cycle_has_frame() const;
+
   template <typename Message, typename Content>
   void take(InputFrame frame, Content& content, const hal::CanFrame& can_frame, std::int64_t now_us,
             std::int64_t stamp_us);
@@ -99,8 +101,7 @@ class RxInputs {
   TorqueContent torques_{};
   InsContent ins_{};
   std::array<bool, kInputFrameCount> in_cycle_{};  // accepted since the last take_cycle()
-  bool cycle_has_frame_ = false;
-  std::int64_t cycle_latest_stamp_us_ = 0;
+  std::int64_t cycle_latest_stamp_us_ = 0;         // of the frames in_cycle_ marks
   std::uint32_t ignored_frames_ = 0;
   std::uint32_t error_frames_ = 0;
 };

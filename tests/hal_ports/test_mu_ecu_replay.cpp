@@ -45,6 +45,17 @@ std::vector<canlog::LogRecord> read_records(const std::string& text) {
   return records;
 }
 
+// The records as candump lines, each `shift_us` later.
+std::string shifted_log(const std::vector<canlog::LogRecord>& records, std::int64_t shift_us) {
+  std::string log;
+  char line[canlog::kMaxFormattedLength];
+  for (canlog::LogRecord record : records) {
+    record.time_us += shift_us;
+    log.append(line, canlog::format_line(record, line, sizeof line));
+  }
+  return log;
+}
+
 class ReplayPipeline : public testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -150,26 +161,36 @@ std::vector<canlog::LogRecord> frames_of(const std::string& log) {
   return records;
 }
 
+// The status and mu_peak of every estimator step of one replay.
+std::vector<std::pair<int, float>> step_estimates(const std::string& log,
+                                                  const TickDisturbances& disturbances = TickDisturbances{}) {
+  hal::MemoryByteSource source(log.data(), log.size());
+  hal::test::StringSink sink;
+  std::vector<std::pair<int, float>> steps;
+  static_cast<void>(replay_log(source, sink, nullptr, est::Calibration<float>{}, hal::ReplayOptions{}, {},
+                               disturbances, [&](std::int64_t, const fw::Ecu& ecu) {
+                                 const est::EstimatorOutput<float>& out = ecu.estimator().output();
+                                 steps.emplace_back(static_cast<int>(out.status), out.mu_peak);
+                               }));
+  return steps;
+}
+
 struct EstimateSummary {
   float final = 0.0F;
   float mean = 0.0F;
 };
 
-// The estimator's mu_peak over the steps of one replay (the value the ECU publishes while it has one).
+// The estimator's mu_peak at the end of one replay and on average over its steps.
 EstimateSummary replay_estimate(const std::string& log, const TickDisturbances& disturbances) {
-  hal::MemoryByteSource source(log.data(), log.size());
-  hal::test::StringSink sink;
+  const std::vector<std::pair<int, float>> steps = step_estimates(log, disturbances);
+  if (steps.empty()) {
+    return {};
+  }
   double sum = 0.0;
-  std::size_t steps = 0;
-  EstimateSummary summary;
-  static_cast<void>(replay_log(source, sink, nullptr, est::Calibration<float>{}, hal::ReplayOptions{}, {},
-                               disturbances, [&](std::int64_t, const fw::Ecu& ecu) {
-                                 summary.final = ecu.estimator().output().mu_peak;
-                                 sum += static_cast<double>(summary.final);
-                                 ++steps;
-                               }));
-  summary.mean = steps == 0 ? 0.0F : static_cast<float>(sum / static_cast<double>(steps));
-  return summary;
+  for (const auto& step : steps) {
+    sum += static_cast<double>(step.second);
+  }
+  return {steps.back().second, static_cast<float>(sum / static_cast<double>(steps.size()))};
 }
 
 // Ticks up to the largest lateness mu_ecu --tick-jitter accepts, 999 us: each tick runs on its own grid
@@ -191,32 +212,12 @@ TEST_F(ReplayPipeline, LateTicksSendTheFramesOfOnTimeTicks) {
 // The log behind a foreign frame (an ID the ECU ignores) `lead_us` before its first record: the ECU's
 // tick grid starts there, so the inputs arrive at another phase against the ticks.
 std::string with_ticks_starting_earlier(const std::string& log, std::int64_t lead_us) {
-  const std::vector<canlog::LogRecord> records = read_records(log);
-  constexpr std::int64_t kShiftUs = 1000000;  // keeps the leading frame's time positive
+  std::vector<canlog::LogRecord> records = read_records(log);
   canlog::LogRecord lead = records.front();
-  lead.time_us += kShiftUs - lead_us;
+  lead.time_us -= lead_us;
   lead.frame.id = 0x7FF;
-  std::string shifted;
-  char line[canlog::kMaxFormattedLength];
-  shifted.append(line, canlog::format_line(lead, line, sizeof line));
-  for (canlog::LogRecord record : records) {
-    record.time_us += kShiftUs;
-    shifted.append(line, canlog::format_line(record, line, sizeof line));
-  }
-  return shifted;
-}
-
-// The status and mu_peak of every estimator step.
-std::vector<std::pair<int, float>> step_estimates(const std::string& log) {
-  hal::MemoryByteSource source(log.data(), log.size());
-  hal::test::StringSink sink;
-  std::vector<std::pair<int, float>> steps;
-  static_cast<void>(replay_log(source, sink, nullptr, est::Calibration<float>{}, hal::ReplayOptions{}, {},
-                               TickDisturbances{}, [&](std::int64_t, const fw::Ecu& ecu) {
-                                 const est::EstimatorOutput<float>& out = ecu.estimator().output();
-                                 steps.emplace_back(static_cast<int>(out.status), out.mu_peak);
-                               }));
-  return steps;
+  records.insert(records.begin(), lead);
+  return shifted_log(records, 1000000);  // keeps the leading frame's time positive
 }
 
 // The steps follow the inputs' cycle, not the tick grid: whatever the phase of the frames against the
@@ -236,9 +237,9 @@ TEST_F(ReplayPipeline, StepsDoNotDependOnTheInputsPhaseAgainstTheTicks) {
   }
 }
 
-// One tick in a hundred lost (a missed wake-up; the estimator step due in it is skipped and the next one
-// spans 20 ms), with and without late ticks: the estimate stays within 0.01 of the undisturbed replay, at
-// the end and on average over the log.
+// One tick in a hundred lost (a missed wake-up: its frames wait for the next tick, and an estimator step
+// due in it comes a tick later), with and without late ticks: the estimate stays within 0.01 of the
+// undisturbed replay, at the end and on average over the log.
 TEST_F(ReplayPipeline, LostTicksMoveTheEstimateByLessThanOneHundredth) {
   const EstimateSummary plain = replay_estimate(*log_, TickDisturbances{});
   ASSERT_GT(plain.mean, 0.1F);
@@ -255,12 +256,7 @@ TEST_F(ReplayPipeline, LostTicksMoveTheEstimateByLessThanOneHundredth) {
 // once per second of log time on either side of it instead of once per tick after it.
 TEST_F(ReplayPipeline, ALogWithAnEpochSizedGapIsReplayedInBoundedTime) {
   constexpr std::int64_t kShiftUs = 1700000000000000;
-  std::string log = *log_;
-  for (canlog::LogRecord record : read_records(*log_)) {
-    record.time_us += kShiftUs;
-    char line[canlog::kMaxFormattedLength];
-    log.append(line, canlog::format_line(record, line, sizeof line));
-  }
+  const std::string log = *log_ + shifted_log(read_records(*log_), kShiftUs);
   for (const std::int64_t jitter_us : {0, 400}) {
     hal::MemoryByteSource source(log.data(), log.size());
     hal::test::StringSink sink;
