@@ -99,13 +99,37 @@ def check_row(row, failures, name):
             f"{100 * float(row['false_valid']):.1f} % of it > 0.1 from the truth (max error {row['max_error']})")
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_common_arguments(parser):
+    """The tools, scenarios and work directory of the robust suite's scripts."""
     for tool in ("mu-sim", "mu-ecu", "mu-eval"):
         parser.add_argument(f"--{tool}", required=True, type=pathlib.Path)
     parser.add_argument("--scenario", action="append", required=True, type=pathlib.Path,
                         help="scenario JSON (repeatable)")
     parser.add_argument("--work", required=True, type=pathlib.Path)
+
+
+def good_log(args, scenario):
+    """The scenario simulated without faults: its truth CSV, its log lines and the time of its last frame
+    [us]."""
+    result, _ = run([args.mu_sim, scenario, "--road-mode", "consistent", "--no-faults", "--out-dir", args.work], 300)
+    if result is None or result.returncode != 0:
+        sys.exit(f"FAIL: mu_sim {scenario}: {result.stdout if result else 'timed out'}")
+    stem = f"{scenario.stem}_consistent"
+    lines = (args.work / f"{stem}.log").read_text().splitlines()
+    return args.work / f"{stem}_truth.csv", lines, max(f.time_us for f in map(parse_line, lines) if f)
+
+
+def evaluate(args, eval_args):
+    """mu_eval's rows for the replayed logs."""
+    result, _ = run([args.mu_eval, "--out-dir", args.work / "eval", "--no-plots"] + eval_args, 1800)
+    if result is None or result.returncode != 0:
+        sys.exit(f"FAIL: mu_eval: {result.stdout[-2000:] if result else 'timed out'}")
+    return list(csv.DictReader(open(args.work / "eval" / "results.csv", newline="")))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_common_arguments(parser)
     parser.add_argument("--cases", type=int, default=200)
     parser.add_argument("--seed", type=int, default=20261220)
     parser.add_argument("--case-timeout", type=float, default=60.0, help="seconds per replay")
@@ -115,14 +139,8 @@ def main():
 
     bases = []
     for scenario in args.scenario:
-        result, _ = run([args.mu_sim, scenario, "--road-mode", "consistent", "--no-faults", "--out-dir", args.work],
-                        300)
-        if result is None or result.returncode != 0:
-            sys.exit(f"FAIL: mu_sim {scenario}: {result.stdout if result else 'timed out'}")
-        stem = f"{scenario.stem}_consistent"
-        lines = (args.work / f"{stem}.log").read_text().splitlines()
-        duration = max(f.time_us for f in map(parse_line, lines) if f) * 1e-6
-        bases.append((scenario.stem, args.work / f"{stem}_truth.csv", lines, duration))
+        truth, lines, end_us = good_log(args, scenario)
+        bases.append((scenario.stem, truth, lines, end_us * 1e-6))
 
     rng = random.Random(args.seed)
     evaluations = []
@@ -151,11 +169,8 @@ def main():
     for case, truth, log_out, _ in evaluations:
         eval_args += ["--truth", truth, "--log", log_out, "--estimator", "ecu", "--scenario", case,
                       "--road-mode", "consistent"]
-    result, _ = run([args.mu_eval, "--out-dir", args.work / "eval", "--no-plots"] + eval_args, 1800)
-    if result is None or result.returncode != 0:
-        sys.exit(f"FAIL: mu_eval: {result.stdout[-2000:] if result else 'timed out'}")
     labels = {case: label for case, _, _, label in evaluations}
-    for row in csv.DictReader(open(args.work / "eval" / "results.csv", newline="")):
+    for row in evaluate(args, eval_args):
         check_row(row, failures, labels[row["scenario"]])
 
     for kind, items in failures.items():

@@ -1,9 +1,9 @@
 #pragma once
 // Plausibility checks on the conditioned inputs before they reach the motion pre-estimation and the
 // filter (docs/background.md 8.3): a value that is not finite, outside its physical range, jumps further in
-// one step than the car can, or stays bit-identical for a long time while driving is marked invalid for
-// this step. The firmware's RX monitors have already removed bad frames; this catches bad content
-// (a stuck sensor, a spike) that a correct frame can still carry.
+// one step than the car can (a wheel: until it reads the car's speed again), or stays bit-identical for
+// a long time while driving is marked invalid for this step. The firmware's RX monitors have already removed
+// bad frames; this catches bad content (a stuck sensor, a spike) that a correct frame can still carry.
 
 #include <cstdint>
 
@@ -14,14 +14,26 @@
 
 namespace mu::est {
 
-// One signal's memory: the last accepted value and how long it has not changed.
+// What a signal should read according to the other signals (e.g. a wheel speed: the car's v_x), and how
+// far from it a plausible reading may lie. Invalid when nothing independent predicts the signal.
+template <typename Scalar>
+struct Expectation {
+  Scalar value = Scalar(0);
+  Scalar band = Scalar(0);
+  bool valid = false;
+};
+
+// One signal's memory: the last value, how long it has not changed, and whether a jump is still open.
 template <typename Scalar>
 class SignalGuard {
  public:
   // Returns the input with `valid` cleared when it fails a check. `check_frozen` is false at low speed,
-  // where a constant value is normal (standstill).
+  // where a constant value is normal (standstill). A jump further than max_step leaves the signal invalid
+  // until it agrees with `expected` again: a sender that jumps to a wrong level and stays there (a wheel
+  // at 300 km/h at 35 km/h) jumps once and then looks steady, so a step-to-step check alone would accept
+  // it from the next sample on. Without an expectation the signal is accepted again from the next sample.
   Measured<Scalar> check(const Measured<Scalar>& input, Scalar max_abs, Scalar max_step,
-                         std::uint32_t frozen_steps, bool check_frozen) {
+                         std::uint32_t frozen_steps, bool check_frozen, const Expectation<Scalar>& expected) {
     Measured<Scalar> output = input;
     if (!input.valid) {
       has_previous_ = false;
@@ -33,11 +45,16 @@ class SignalGuard {
       return output;
     }
     const bool jumped = has_previous_ && math::abs(input.value - previous_) > max_step;
+    if (jumped) {
+      jump_open_ = true;
+    } else if (jump_open_ && (!expected.valid || math::abs(input.value - expected.value) <= expected.band)) {
+      jump_open_ = false;
+    }
     unchanged_steps_ = (has_previous_ && input.value == previous_) ? unchanged_steps_ + 1u : 0u;
     previous_ = input.value;
     has_previous_ = true;
     const bool frozen = check_frozen && unchanged_steps_ >= frozen_steps;
-    output.valid = !jumped && !frozen;
+    output.valid = !jump_open_ && !frozen;
     return output;
   }
 
@@ -45,6 +62,7 @@ class SignalGuard {
   Scalar previous_ = Scalar(0);
   std::uint32_t unchanged_steps_ = 0;
   bool has_previous_ = false;
+  bool jump_open_ = false;
 };
 
 // The signals the estimator needs, as the firmware's conditioning hands them over (SI units, body axes).
@@ -80,28 +98,46 @@ class InputGuard {
  public:
   explicit InputGuard(const InputLimits<Scalar>& limits) : limits_(limits) {}
 
-  // `speed` is the latest reference speed estimate: it enables the frozen-value check while driving.
-  EstimatorInputs<Scalar> check(const EstimatorInputs<Scalar>& in, Scalar speed) {
+  // `motion` is the latest velocity estimate (the previous step's): v_x enables the frozen-value check
+  // while driving, and with v_y it tells what a wheel, the yaw rate, a_y and INS_Vy should read, so that
+  // a signal that jumped is trusted again once it agrees with the car's motion.
+  EstimatorInputs<Scalar> check(const EstimatorInputs<Scalar>& in, const Measured<Scalar>& long_velocity,
+                                const Measured<Scalar>& lat_velocity) {
     faults_ = 0u;
+    const Scalar speed = long_velocity.value;
     const bool moving = math::abs(speed) >= limits_.frozen_min_speed;
+    const Expectation<Scalar> wheel_expected{speed, wheel_agreement_band(speed), long_velocity.valid};
     EstimatorInputs<Scalar> out = in;
     for (std::size_t wheel = 0; wheel < kNumWheels; ++wheel) {
       out.wheel_speed[wheel] = guard(wheel_speed_[wheel], in.wheel_speed[wheel], limits_.max_wheel_speed,
-                                     limits_.max_wheel_speed_step, moving, wheel_bit(wheel));
+                                     limits_.max_wheel_speed_step, moving, wheel_bit(wheel), wheel_expected);
       out.wheel_torque[wheel] =
           plain_range(in.wheel_torque[wheel], kMaxWheelTorque, InputFault::kWheelTorque);
     }
+    // Cornering kinematics a_y = r v_x + dv_y/dt: away from transients each predicts the other.
+    const bool kinematic = long_velocity.valid && moving;
+    const Expectation<Scalar> yaw_expected =
+        relative_expectation(kinematic ? in.lat_accel.value / speed : Scalar(0), kYawAgreementAbs<Scalar>,
+                             kinematic && in.lat_accel.valid);
+    const Expectation<Scalar> lat_accel_expected = relative_expectation(
+        in.yaw_rate.value * speed, kLatAccelAgreementAbs<Scalar>, kinematic && in.yaw_rate.valid);
     out.long_accel = guard(long_accel_, in.long_accel, limits_.max_abs_accel, limits_.max_accel_step, moving,
                            InputFault::kLongAccel);
     out.lat_accel = guard(lat_accel_, in.lat_accel, limits_.max_abs_accel, limits_.max_accel_step, moving,
-                          InputFault::kLatAccel);
+                          InputFault::kLatAccel, lat_accel_expected);
     out.yaw_rate = guard(yaw_rate_, in.yaw_rate, limits_.max_abs_yaw_rate, limits_.max_yaw_rate_step, moving,
-                         InputFault::kYawRate);
+                         InputFault::kYawRate, yaw_expected);
     // A steering wheel held still is normal on a straight road, so steering has no frozen check.
     out.steering_wheel_angle = guard(steering_, in.steering_wheel_angle, limits_.max_abs_steer,
                                      limits_.max_abs_steer, false, InputFault::kSteering);
+    // INS_Vy is noisy but never constant to the bit for long; it has no frozen check either, because a
+    // straight road holds it at 0 within its resolution.
+    const Expectation<Scalar> ins_expected{
+        lat_velocity.value, math::max(kInsAgreementAbs<Scalar>, kInsAgreementRel<Scalar> * math::abs(speed)),
+        lat_velocity.valid};
     out.ins_lat_velocity =
-        plain_range(in.ins_lat_velocity, limits_.max_wheel_speed, InputFault::kInsVelocity);
+        guard(ins_lat_velocity_, in.ins_lat_velocity, limits_.max_wheel_speed, kMaxInsLatVelocityStep<Scalar>,
+              false, InputFault::kInsVelocity, ins_expected);
     if (!math::is_finite(in.dt) || !(in.dt > Scalar(0))) {
       faults_ |= static_cast<std::uint16_t>(InputFault::kTimeStep);
     }
@@ -113,15 +149,40 @@ class InputGuard {
  private:
   // PT_WheelTorques carries +-4094 Nm; anything beyond is a decoding or conditioning defect.
   static constexpr Scalar kMaxWheelTorque = Scalar(5000);
+  // Agreement bands of a signal that jumped with what the car's motion says it should read: the larger
+  // of an absolute floor and kRelativeAgreement of the expected value. Cornering transients and slides
+  // (dv_y/dt) part r from a_y / v_x by up to about a third; the floors cover noise and a straight road.
+  template <typename S>
+  static constexpr S kRelativeAgreement = static_cast<S>(0.3L);
+  template <typename S>
+  static constexpr S kYawAgreementAbs = static_cast<S>(0.1L);  // [rad/s]
+  template <typename S>
+  static constexpr S kLatAccelAgreementAbs = static_cast<S>(1.0L);  // [m/s^2]
+  // INS_Vy against the previous v_y (the model's while the INS is not trusted): the single-track
+  // model's error grows with speed and utilisation (0.15 m/s rms in the half circle, up to 0.8 m/s
+  // braking in a turn).
+  template <typename S>
+  static constexpr S kInsAgreementAbs = static_cast<S>(0.5L);  // [m/s]
+  template <typename S>
+  static constexpr S kInsAgreementRel = static_cast<S>(0.05L);  // [-] of |v_x|
+  // Largest change of INS_Vy per sample [m/s]: |dv_y/dt| = |a_y - r v_x| stays below 2 g even in a
+  // spin, 0.2 m/s in 10 ms, plus the INS noise (0.01-0.02 m/s).
+  template <typename S>
+  static constexpr S kMaxInsLatVelocityStep = static_cast<S>(0.5L);
+
+  static Expectation<Scalar> relative_expectation(Scalar value, Scalar floor, bool valid) {
+    return {value, math::max(floor, kRelativeAgreement<Scalar> * math::abs(value)), valid};
+  }
 
   static InputFault wheel_bit(std::size_t wheel) {
     return static_cast<InputFault>(static_cast<std::uint16_t>(InputFault::kWheelSpeedFL) << wheel);
   }
 
   Measured<Scalar> guard(SignalGuard<Scalar>& memory, const Measured<Scalar>& input, Scalar max_abs,
-                         Scalar max_step, bool check_frozen, InputFault bit) {
+                         Scalar max_step, bool check_frozen, InputFault bit,
+                         const Expectation<Scalar>& expected = {}) {
     const Measured<Scalar> output =
-        memory.check(input, max_abs, max_step, limits_.frozen_steps, check_frozen);
+        memory.check(input, max_abs, max_step, limits_.frozen_steps, check_frozen, expected);
     note(input, output, bit);
     return output;
   }
@@ -145,6 +206,7 @@ class InputGuard {
   SignalGuard<Scalar> lat_accel_{};
   SignalGuard<Scalar> yaw_rate_{};
   SignalGuard<Scalar> steering_{};
+  SignalGuard<Scalar> ins_lat_velocity_{};
   std::uint16_t faults_ = 0u;
 };
 

@@ -98,7 +98,7 @@ struct MotionInputs {
 };
 
 enum class VxStatus : std::uint8_t {
-  kNotInitialised = 0,  // no usable wheel speed seen yet
+  kNotInitialised = 0,  // no wheels that agree on one speed seen yet
   kTracking = 1,        // wheels and a_x agree
   kSlipBridging = 2,    // the wheels slip beyond the band: a_x carries v_x, the wheels only bound it
   kWheelsOnly = 3,      // a_x unusable: v_x follows the wheel reference (slip-sensitive)
@@ -264,7 +264,7 @@ class MotionEstimator {
     const SortedSpeeds<Scalar> speeds = free_rolling_speeds(inputs);
     if (speeds.count > 0) {
       time_without_wheels_ = Scalar(0);
-      if (!initialised_ || lost_) {
+      if ((!initialised_ || lost_) && agree(speeds)) {
         long_velocity_ = speeds.middle();
         start_covariance();
         initialised_ = true;
@@ -273,6 +273,8 @@ class MotionEstimator {
     }
     if (!initialised_) {
       set_long_status(VxStatus::kNotInitialised, false);
+    } else if (lost_ && speeds.count > 0) {
+      set_long_status(VxStatus::kNoSource, false);  // wheels that disagree: held until they tell one speed
     } else if (speeds.count == 0) {
       dead_reckon(inputs, dt);
     } else if (!inputs.long_accel.valid) {
@@ -281,6 +283,13 @@ class MotionEstimator {
       fuse(inputs, speeds, dt);
     }
     estimate_.long_velocity = long_velocity_;
+  }
+
+  // v_x starts only from wheels that tell one speed: at least two, within the band a plausible wheel
+  // keeps from v_x. Two wheels at 300 km/h and two at 0 tell none, and an anchor between them would be
+  // a speed no wheel reads.
+  static bool agree(const SortedSpeeds<Scalar>& speeds) {
+    return speeds.count >= 2u && speeds.highest() - speeds.lowest() <= wheel_agreement_band(speeds.middle());
   }
 
   // v_x starts from one reference sample; the offset keeps what it knows (its prior before any learning,

@@ -17,7 +17,8 @@
 //              valid_max_band_width, or it has
 //              been excited for less than min_informed_time in total, or the recent innovations are
 //              inconsistent with the model (mean NIS per dof above max_mean_nis), or a filter state (a
-//              coefficient or a velocity error) sits on its box, or the estimate has not settled: it
+//              coefficient or a velocity error) sits on its box, or the filter's band reaches past the
+//              coefficients' box (the box, not the data, bounds it), or the estimate has not settled: it
 //              lies outside its own 90 % band (1.645 sigma) around its average over nis_window_time (a
 //              filter still converging, or drifting along a direction the data do not fix, moves
 //              faster than its bounds admit).
@@ -106,12 +107,16 @@ class MuEstimator {
     shape_point_ = {};
     has_average_ = false;
     settled_ = false;
+    band_inside_box_ = false;
     held_valid_ = false;
   }
 
   const EstimatorOutput<Scalar>& step(const EstimatorInputs<Scalar>& raw_inputs) {
     MU_PROFILE_SCOPE(kStep);
-    const EstimatorInputs<Scalar> in = guard_.check(raw_inputs, output_.long_velocity);
+    const MotionEstimate<Scalar>& previous = motion_.estimate();  // of the previous step
+    const EstimatorInputs<Scalar> in =
+        guard_.check(raw_inputs, {previous.long_velocity, previous.long_velocity_valid},
+                     {previous.lat_velocity, previous.lat_velocity_valid});
     output_.input_faults = guard_.faults();
     const Scalar dt = math::clamp(in.dt, calibration_.motion.dt_min, calibration_.motion.dt_max);
     const Scalar steer = road_wheel_angle(calibration_.vehicle, in.steering_wheel_angle.value);
@@ -479,6 +484,8 @@ class MuEstimator {
     average_mu_ +=
         math::min(dt / calibration_.status.nis_window_time, Scalar(1)) * (fused.mu_peak - average_mu_);
     settled_ = math::abs(fused.mu_peak - average_mu_) <= kNormalQuantile95<Scalar> * fused.sigma;
+    band_inside_box_ =
+        fused.mu_lower > calibration_.filter.state_min && fused.mu_upper < calibration_.filter.state_max;
   }
 
   // `candidate` is what the inputs allow (Degraded, or Valid when they were fine); the rules in the
@@ -502,8 +509,8 @@ class MuEstimator {
       output_.has_estimate = false;
     } else if (!(band <= calibration_.status.valid_max_band_width) ||
                friction_.informed_time() < calibration_.status.min_informed_time ||
-               !(mean_nis_ <= calibration_.status.max_mean_nis) || friction_.on_state_box() || !settled_ ||
-               !fresh_or_kept) {
+               !(mean_nis_ <= calibration_.status.max_mean_nis) || friction_.on_state_box() ||
+               !band_inside_box_ || !settled_ || !fresh_or_kept) {
       output_.status = EstimatorStatus::kConverging;
     } else {
       output_.status = EstimatorStatus::kValid;
@@ -532,6 +539,7 @@ class MuEstimator {
   Scalar average_mu_ = Scalar(0);
   bool has_average_ = false;
   bool settled_ = false;
+  bool band_inside_box_ = false;  // the fused 5..95 % band lies inside the coefficients' box
   std::uint32_t fault_steps_left_ = 0;
   std::uint32_t unusable_steps_ = 0;
   bool had_usable_inputs_ = false;

@@ -118,6 +118,15 @@ Scalar free_rolling_long_velocity(const VehicleParams<Scalar>& params, std::size
   return (circumferential_speed - lateral_part) / math::cos(steer) + yaw_rate * position.y;
 }
 
+// How far from v_x a plausible wheel may read [m/s]: the free-rolling spread of a turn (yaw rate times
+// half the track, the steer angle's cosine) when compared raw, slip below the peak of a braking or
+// driven wheel, and the reference's own error. A wider band only delays the return of a wheel that
+// jumped to a wrong level (input_guard.hpp) or the restart of v_x (motion_estimator.hpp).
+template <typename Scalar>
+Scalar wheel_agreement_band(Scalar long_velocity) {
+  return math::max(math::lit<Scalar>(1.0L), math::lit<Scalar>(0.25L) * math::abs(long_velocity));
+}
+
 // Hysteresis on |v_x|: entered below low_speed_enter_below, left above low_speed_exit_above. It starts
 // active, because a car whose speed is not yet known must not report slips. A non-finite speed counts
 // as low speed.

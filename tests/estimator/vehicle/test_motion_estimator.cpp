@@ -324,6 +324,31 @@ void vx_reset_keeps_the_learnt_offset() {
 }
 VEHICLE_TEST_FLOAT_AND_DOUBLE(vx_reset_keeps_the_learnt_offset)
 
+// v_x restarts only from wheels that tell one speed. Two wheels at 300 km/h and two at 0 while the car
+// cruises at 20 m/s tell none: v_x stays invalid instead of starting at 41.7 m/s between them, and it
+// starts at the truth once the wheels agree again.
+template <typename Scalar>
+void vx_does_not_restart_from_wheels_that_disagree() {
+  Run<Scalar> run;
+  cruise(run, 20.0, 1.0);
+  run.estimator().reset();
+  Noise noise{7u};
+  Truth truth;
+  truth.vx = 20.0;
+  for (int step = 0; step < 100; ++step) {
+    MotionInputs<Scalar> in = inputs_from_truth<Scalar>(truth, noise);
+    in.wheel_speed[kFrontLeft].value = in.wheel_speed[kFrontRight].value = s<Scalar>(300.0 / 3.6);
+    in.wheel_speed[kRearLeft].value = in.wheel_speed[kRearRight].value = Scalar(0);
+    const MotionEstimate<Scalar>& e = run.step(in);
+    ASSERT_FALSE(e.long_velocity_valid) << step;
+    ASSERT_EQ(e.long_velocity_status, VxStatus::kNotInitialised) << step;
+  }
+  const MotionEstimate<Scalar>& e = run.step(truth);
+  EXPECT_TRUE(e.long_velocity_valid);
+  EXPECT_NEAR(vx_of(e), 20.0, 0.02);
+}
+VEHICLE_TEST_FLOAT_AND_DOUBLE(vx_does_not_restart_from_wheels_that_disagree)
+
 // Issue 10, cause 1: the friction filter needs v_x to about 0.01 m/s at weak braking slip. With an
 // accelerometer of the plant's quality (bias -0.03 m/s^2, noise sigma 0.02 m/s^2), 20 s of cruise
 // teach the offset, and over a following 10 s stop at 2 m/s^2 with every wheel at 2 % slip (the wheels

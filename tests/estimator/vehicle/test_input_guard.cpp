@@ -1,0 +1,144 @@
+// Plausibility of the conditioned inputs (input_guard.hpp): a signal that jumps further in one step than
+// the car can, and then stays at its new level, is not trusted until it agrees with what the car's motion
+// says it should read; without such an expectation it is trusted again from the next sample. The
+// expected readings are closed forms of the motion: a free-rolling wheel reads v_x, r = a_y / v_x in a
+// steady turn, INS_Vy reads the v_y estimate.
+
+#include "estimator/calibration.hpp"
+#include "estimator/input_guard.hpp"
+#include "vehicle_test_support.hpp"
+
+namespace mu::est::test {
+namespace {
+
+constexpr double kSpeed = 35.0 / 3.6;  // [m/s]
+constexpr double kDt = 0.01;           // [s]
+
+template <typename Scalar>
+Measured<Scalar> valid(double value) {
+  return {s<Scalar>(value), true};
+}
+
+// Straight driving at kSpeed with every required input valid and INS_Vy at 0. The wheels, accelerometers
+// and yaw rate alternate by a few LSB, as sensor noise does: bit-identical values at speed count as frozen.
+template <typename Scalar>
+EstimatorInputs<Scalar> cruise_inputs(int step = 0) {
+  const double noise = (step % 2 == 0) ? 1e-3 : -1e-3;
+  EstimatorInputs<Scalar> in;
+  for (Measured<Scalar>& wheel : in.wheel_speed) {
+    wheel = valid<Scalar>(kSpeed + 10.0 * noise);
+  }
+  in.long_accel = valid<Scalar>(noise);
+  in.lat_accel = valid<Scalar>(noise);
+  in.yaw_rate = valid<Scalar>(0.1 * noise);
+  in.steering_wheel_angle = valid<Scalar>(0.0);
+  in.ins_lat_velocity = valid<Scalar>(0.0);
+  in.dt = s<Scalar>(kDt);
+  return in;
+}
+
+template <typename Scalar>
+std::uint16_t bit(InputFault fault) {
+  return static_cast<std::uint16_t>(fault);
+}
+
+// A level jump that a step-to-step check would accept from the second sample on.
+template <typename Scalar>
+void a_signal_that_jumped_waits_for_its_expectation() {
+  SignalGuard<Scalar> guard;
+  const Expectation<Scalar> expected{s<Scalar>(10.0), s<Scalar>(1.0), true};
+  const auto check = [&](double value) {
+    return guard.check(valid<Scalar>(value), s<Scalar>(100.0), s<Scalar>(3.0), 100u, false, expected).valid;
+  };
+  EXPECT_TRUE(check(10.0));
+  for (int step = 0; step < 100; ++step) {
+    EXPECT_FALSE(check(83.0)) << step;
+  }
+  EXPECT_FALSE(check(10.5));  // the jump back is a jump too
+  EXPECT_TRUE(check(10.5));   // and then it agrees
+}
+VEHICLE_TEST_FLOAT_AND_DOUBLE(a_signal_that_jumped_waits_for_its_expectation)
+
+template <typename Scalar>
+void without_an_expectation_a_jump_costs_one_sample() {
+  SignalGuard<Scalar> guard;
+  const auto check = [&](double value) {
+    return guard.check(valid<Scalar>(value), s<Scalar>(100.0), s<Scalar>(3.0), 100u, false, {}).valid;
+  };
+  EXPECT_TRUE(check(10.0));
+  EXPECT_FALSE(check(83.0));
+  EXPECT_TRUE(check(83.0));
+}
+VEHICLE_TEST_FLOAT_AND_DOUBLE(without_an_expectation_a_jump_costs_one_sample)
+
+// Two wheels at 300 km/h and two at 0 while the car cruises at 35 km/h (issue 11 item 2): every wheel is
+// flagged for as long as the fault lasts, and trusted again once back at the car's speed.
+template <typename Scalar>
+void wheels_at_300_and_0_kmh_stay_flagged_until_they_read_the_car_speed() {
+  InputGuard<Scalar> guard(InputLimits<Scalar>{});
+  const Measured<Scalar> vx = valid<Scalar>(kSpeed);
+  const Measured<Scalar> vy = valid<Scalar>(0.0);
+  const std::uint16_t all_wheels =
+      bit<Scalar>(InputFault::kWheelSpeedFL) | bit<Scalar>(InputFault::kWheelSpeedFR) |
+      bit<Scalar>(InputFault::kWheelSpeedRL) | bit<Scalar>(InputFault::kWheelSpeedRR);
+  guard.check(cruise_inputs<Scalar>(), vx, vy);
+  EXPECT_EQ(guard.faults(), 0u);
+  for (int step = 0; step < 100; ++step) {
+    EstimatorInputs<Scalar> faulty = cruise_inputs<Scalar>(step);
+    faulty.wheel_speed[kFrontLeft].value = faulty.wheel_speed[kFrontRight].value = s<Scalar>(300.0 / 3.6);
+    faulty.wheel_speed[kRearLeft].value = faulty.wheel_speed[kRearRight].value = Scalar(0);
+    const EstimatorInputs<Scalar> out = guard.check(faulty, vx, vy);
+    for (const Measured<Scalar>& wheel : out.wheel_speed) {
+      ASSERT_FALSE(wheel.valid) << step;
+    }
+    ASSERT_EQ(guard.faults() & all_wheels, all_wheels) << step;
+  }
+  guard.check(cruise_inputs<Scalar>(), vx, vy);  // the step back
+  const EstimatorInputs<Scalar> out = guard.check(cruise_inputs<Scalar>(), vx, vy);
+  for (const Measured<Scalar>& wheel : out.wheel_speed) {
+    EXPECT_TRUE(wheel.valid);
+  }
+  EXPECT_EQ(guard.faults(), 0u);
+}
+VEHICLE_TEST_FLOAT_AND_DOUBLE(wheels_at_300_and_0_kmh_stay_flagged_until_they_read_the_car_speed)
+
+// INS_Vy jumping to 2 m/s on a straight road (issue 11 item 2) disagrees with v_y = 0.
+template <typename Scalar>
+void ins_lateral_velocity_jumping_to_2_mps_while_straight_is_flagged() {
+  InputGuard<Scalar> guard(InputLimits<Scalar>{});
+  const Measured<Scalar> vx = valid<Scalar>(kSpeed);
+  const Measured<Scalar> vy = valid<Scalar>(0.0);
+  guard.check(cruise_inputs<Scalar>(), vx, vy);
+  for (int step = 0; step < 100; ++step) {
+    EstimatorInputs<Scalar> faulty = cruise_inputs<Scalar>(step);
+    faulty.ins_lat_velocity.value = s<Scalar>(2.0);
+    EXPECT_FALSE(guard.check(faulty, vx, vy).ins_lat_velocity.valid) << step;
+    EXPECT_EQ(guard.faults(), bit<Scalar>(InputFault::kInsVelocity)) << step;
+  }
+}
+VEHICLE_TEST_FLOAT_AND_DOUBLE(ins_lateral_velocity_jumping_to_2_mps_while_straight_is_flagged)
+
+// A yaw rate that jumps by 0.6 rad/s while a_y says the car drives straight stays flagged; in a steady
+// turn (a_y = r v_x) the same level is plausible and is trusted again after the jump's sample.
+template <typename Scalar>
+void a_yaw_rate_jump_is_judged_by_the_lateral_acceleration() {
+  const Measured<Scalar> vx = valid<Scalar>(kSpeed);
+  const Measured<Scalar> vy = valid<Scalar>(0.0);
+  for (const bool turning : {false, true}) {
+    InputGuard<Scalar> guard(InputLimits<Scalar>{});
+    EstimatorInputs<Scalar> in = cruise_inputs<Scalar>();
+    guard.check(in, vx, vy);
+    in.yaw_rate.value = s<Scalar>(0.6);
+    in.lat_accel.value = turning ? s<Scalar>(0.6 * kSpeed) : Scalar(0);
+    in.lat_accel.valid = true;
+    guard.check(in, vx, vy);  // the jump's own sample
+    for (int step = 0; step < 50; ++step) {
+      const EstimatorInputs<Scalar> out = guard.check(in, vx, vy);
+      EXPECT_EQ(out.yaw_rate.valid, turning) << step;
+    }
+  }
+}
+VEHICLE_TEST_FLOAT_AND_DOUBLE(a_yaw_rate_jump_is_judged_by_the_lateral_acceleration)
+
+}  // namespace
+}  // namespace mu::est::test
