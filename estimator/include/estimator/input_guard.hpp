@@ -93,6 +93,61 @@ enum class InputFault : std::uint16_t {
   kTimeStep = 1u << 10,
 };
 
+// A persistent cross-check for an offset that never jumps: on a straight road the yaw rate must read
+// a_y / v_x (a_y = r v_x + dv_y/dt, and dv_y/dt averages out there). A gyro offset of 0.1 rad/s reads as
+// a 1 m/s^2 side force at 35 km/h. In a turn the check is not made: cornering transients, a slide and
+// braking in a turn part r from a_y / v_x by several times any useful limit (truth of the demo scenarios:
+// up to 4x 0.05 rad/s over 0.5 s) while both sensors are right. The finding is held until a straight
+// shows the signals consistent again. Two signals cannot tell which one is wrong, so both are flagged;
+// they share ESC_VehicleDynamics.
+template <typename Scalar>
+class YawRateCrossCheck {
+ public:
+  // The inputs after the per-signal checks; returns the InputFault bits of the inputs found inconsistent
+  // and clears their valid flags in `in`.
+  std::uint16_t check(EstimatorInputs<Scalar>& in, const Measured<Scalar>& long_velocity, Scalar dt) {
+    const Scalar speed = long_velocity.value;
+    const bool straight = long_velocity.valid && math::abs(speed) >= kMinSpeed<Scalar> && in.yaw_rate.valid &&
+                          in.lat_accel.valid && math::abs(in.lat_accel.value) < kStraightLatAccel<Scalar> &&
+                          in.steering_wheel_angle.valid &&
+                          math::abs(in.steering_wheel_angle.value) < kStraightSteeringWheel<Scalar>;
+    if (straight) {
+      const Scalar blend = math::min(dt / kResidualTime<Scalar>, Scalar(1));
+      residual_ += blend * (in.yaw_rate.value - in.lat_accel.value / speed - residual_);
+      inconsistent_ =
+          math::abs(residual_) > (inconsistent_ ? kResidualRelease<Scalar> : kResidualLimit<Scalar>);
+    }
+    if (!inconsistent_) {
+      return 0u;
+    }
+    in.yaw_rate.valid = false;
+    in.lat_accel.valid = false;
+    return static_cast<std::uint16_t>(InputFault::kYawRate) |
+           static_cast<std::uint16_t>(InputFault::kLatAccel);
+  }
+
+ private:
+  template <typename S>
+  static constexpr S kMinSpeed = static_cast<S>(5.0L);  // [m/s]: below, a_y / v_x is noise
+  // Straight: |a_y| and the steering-wheel angle this small (0.15 rad: under 1 deg at the road wheel for
+  // steering ratios of 12-20).
+  template <typename S>
+  static constexpr S kStraightLatAccel = static_cast<S>(0.5L);  // [m/s^2]
+  template <typename S>
+  static constexpr S kStraightSteeringWheel = static_cast<S>(0.15L);  // [rad]
+  template <typename S>
+  static constexpr S kResidualTime = static_cast<S>(0.5L);  // [s]
+  // On the demo scenarios' straights the true residual stays below 0.022 rad/s (split-mu braking yaws
+  // the car); flagged above 0.05, cleared below 0.03.
+  template <typename S>
+  static constexpr S kResidualLimit = static_cast<S>(0.05L);  // [rad/s]
+  template <typename S>
+  static constexpr S kResidualRelease = static_cast<S>(0.03L);  // [rad/s]
+
+  Scalar residual_ = Scalar(0);
+  bool inconsistent_ = false;
+};
+
 template <typename Scalar>
 class InputGuard {
  public:
@@ -140,6 +195,8 @@ class InputGuard {
               false, InputFault::kInsVelocity, ins_expected);
     if (!math::is_finite(in.dt) || !(in.dt > Scalar(0))) {
       faults_ |= static_cast<std::uint16_t>(InputFault::kTimeStep);
+    } else {
+      faults_ |= yaw_cross_check_.check(out, long_velocity, in.dt);
     }
     return out;
   }
@@ -207,6 +264,7 @@ class InputGuard {
   SignalGuard<Scalar> yaw_rate_{};
   SignalGuard<Scalar> steering_{};
   SignalGuard<Scalar> ins_lat_velocity_{};
+  YawRateCrossCheck<Scalar> yaw_cross_check_{};
   std::uint16_t faults_ = 0u;
 };
 

@@ -140,5 +140,35 @@ void a_yaw_rate_jump_is_judged_by_the_lateral_acceleration() {
 }
 VEHICLE_TEST_FLOAT_AND_DOUBLE(a_yaw_rate_jump_is_judged_by_the_lateral_acceleration)
 
+// A gyro offset that never jumps (issue 11 item 2, yaw rate against a_y / v): 0.1 rad/s on a straight
+// road is flagged within 1.5 s, with a_y (both ride on ESC_VehicleDynamics); a turn is not judged, even
+// where r and a_y / v_x part (a slide: r 0.3 rad/s with a_y for 0.2 rad/s).
+template <typename Scalar>
+void a_yaw_rate_offset_is_found_against_the_lateral_acceleration() {
+  const Measured<Scalar> vx = valid<Scalar>(kSpeed);
+  const Measured<Scalar> vy = valid<Scalar>(0.0);
+  const std::uint16_t both = bit<Scalar>(InputFault::kYawRate) | bit<Scalar>(InputFault::kLatAccel);
+  InputGuard<Scalar> offset(InputLimits<Scalar>{});
+  int flagged_at = -1;
+  for (int step = 0; step < 300 && flagged_at < 0; ++step) {
+    EstimatorInputs<Scalar> in = cruise_inputs<Scalar>(step);
+    in.yaw_rate.value += s<Scalar>(0.1);
+    offset.check(in, vx, vy);
+    flagged_at = (offset.faults() & both) == both ? step : -1;
+  }
+  EXPECT_GE(flagged_at, 0);
+  EXPECT_LE(flagged_at * kDt, 1.5);
+  InputGuard<Scalar> turn(InputLimits<Scalar>{});
+  for (int step = 0; step < 500; ++step) {
+    EstimatorInputs<Scalar> in = cruise_inputs<Scalar>(step);
+    in.yaw_rate.value += s<Scalar>(0.3);
+    in.lat_accel.value += s<Scalar>(0.2 * kSpeed);
+    in.steering_wheel_angle.value = s<Scalar>(1.0);
+    turn.check(in, vx, vy);
+    ASSERT_EQ(turn.faults(), 0u) << step;
+  }
+}
+VEHICLE_TEST_FLOAT_AND_DOUBLE(a_yaw_rate_offset_is_found_against_the_lateral_acceleration)
+
 }  // namespace
 }  // namespace mu::est::test
