@@ -150,6 +150,7 @@ class FrictionFilter {
     informed_y_.fill(false);
     excitation_.end();
     informed_time_ = Scalar(0);
+    unobserved_steps_ = Scalar(0);
     return filter_.initialise(x0, prior_covariance());
   }
 
@@ -157,7 +158,8 @@ class FrictionFilter {
     FrictionStepResult<Scalar> result;
     bound_velocity_error(kLongVelocityErrorIndex, m.long_velocity_sd);
     bound_velocity_error(kLatVelocityErrorIndex, m.lat_velocity_sd);
-    filter_.predict_random_walk(process_noise(dt, m.long_velocity_variance_growth));
+    filter_.predict_random_walk(process_noise(dt, m.long_velocity_variance_growth, unobserved_steps_));
+    unobserved_steps_ = Scalar(0);
     result.status.merge(filter_.status());
     excitation_.mark(m, result);
     update(m, result);
@@ -169,6 +171,11 @@ class FrictionFilter {
 
   // The caller skips step() (standstill, low speed): whatever was excited is no longer.
   void end_excitation() { excitation_.end(); }
+
+  // `elapsed` seconds passed without usable inputs (a Degraded step: the car moves on a road nobody
+  // sees). The next step's prediction adds the coefficients' random walk of that time; the velocity
+  // errors are bounded again by that step's pre-estimate.
+  void note_unobserved(Scalar elapsed) { unobserved_steps_ += elapsed / nominal_dt_; }
 
   // The eight peak coefficients and their covariance (the velocity errors are internal).
   FrictionState<Scalar> state() const { return filter_.state().template head<kFrictionStates>(); }
@@ -286,13 +293,17 @@ class FrictionFilter {
   }
 
   // bridged_growth > 0: the pre-estimate's own v_x variance growth replaces the calibrated drift.
-  typename Filter::StateMatrix process_noise(Scalar dt, Scalar bridged_growth) const {
+  // unobserved_steps: nominal steps without usable inputs since the last step (note_unobserved), whose
+  // coefficient random walk no step predicted.
+  typename Filter::StateMatrix process_noise(Scalar dt, Scalar bridged_growth,
+                                             Scalar unobserved_steps) const {
     // Q of the coefficients is specified per nominal step, that of the velocity errors per second; a
     // longer step accumulates proportionally more drift.
     const Scalar steps = math::clamp(dt / nominal_dt_, Scalar(0), Scalar(10));
     const Scalar seconds = steps * nominal_dt_;
-    typename Filter::StateMatrix Q =
-        tied_coefficients(tuning_.process_noise * steps, tuning_.coefficient_deviation_noise * steps);
+    const Scalar coefficient_steps = steps + unobserved_steps;
+    typename Filter::StateMatrix Q = tied_coefficients(
+        tuning_.process_noise * coefficient_steps, tuning_.coefficient_deviation_noise * coefficient_steps);
     Q(kLongVelocityErrorIndex, kLongVelocityErrorIndex) =
         bridged_growth > Scalar(0) ? bridged_growth
                                    : tuning_.long_velocity_drift * tuning_.long_velocity_drift * seconds;
@@ -409,6 +420,7 @@ class FrictionFilter {
   PerWheel<bool> informed_x_{};
   PerWheel<bool> informed_y_{};
   Scalar informed_time_ = Scalar(0);
+  Scalar unobserved_steps_ = Scalar(0);  // nominal steps without usable inputs since the last step
   std::uint32_t reinflations_ = 0;
 };
 

@@ -9,7 +9,8 @@
 //   Fault      a numerical failure in the filter (Cholesky failure, covariance reset, non-finite
 //              result) within the last fault_recovery_steps steps; the estimate is held.
 //   Degraded   a required input (a_x, a_y, yaw rate, steering angle, two wheel speeds, a valid v_x)
-//              is missing or implausible this step; the last estimate is held, nothing is learned.
+//              is missing or implausible this step; the last estimate is held, nothing is learned, and
+//              the next update's prediction grows the covariance by the random walk of that time.
 //   Init       no step with all required inputs since power-up.
 //   NotExcited no coefficient has been excited since power-up or the last reset: no estimate.
 //   Converging an estimate exists but its 5..95 % band (the filter's, widened to the typical road
@@ -128,6 +129,7 @@ class MuEstimator {
     if (!required_inputs_usable(in) || !motion.long_velocity_valid) {
       forget_derivatives();
       forget_stale_motion();
+      friction_.note_unobserved(dt);
       finish(EstimatorStatus::kDegraded);
       return output_;
     }

@@ -238,6 +238,34 @@ TYPED_TEST(EstimatorTest, BadInputsNeverGiveNanOrValidAndTheFilterRecovers) {
   expect_survives<Scalar>([nan](EstimatorInputs<Scalar>& in, int) { in.dt = nan; }, "NaN dt");
 }
 
+// Issue 11 item 1: after an input gap the covariance has grown by the time that passed. The friction
+// filter's coefficient variance after 1 s of missing yaw rate (Degraded) and one good step exceeds the
+// variance before by the random walk of the 1 s gap: 100 nominal steps of process_noise, to within the
+// one step of noise of the good step and the update it makes.
+TYPED_TEST(EstimatorTest, AnInputGapGrowsTheCovarianceByItsRandomWalk) {
+  using Scalar = TypeParam;
+  SyntheticDrive drive(default_calibration<double>(), kMuTrue, kHighwaySpeed);
+  drive.report_wheel_torques(true);
+  MuEstimator<Scalar> estimator(default_calibration<Scalar>());
+  for (int step = 0; step < 50; ++step) {
+    estimator.step(drive.step<Scalar>(DriveCommand{}));
+  }
+  drive_identifying_braking(drive, estimator, 250);
+  const DriveCommand cruise{};
+  const double before = double(estimator.friction_filter().covariance()(0, 0));
+  for (int step = 0; step < 100; ++step) {
+    EstimatorInputs<Scalar> in = drive.step<Scalar>(cruise);
+    in.yaw_rate.valid = false;
+    ASSERT_EQ(estimator.step(in).status, EstimatorStatus::kDegraded) << step;
+  }
+  estimator.step(drive.step<Scalar>(cruise));  // free rolling: nothing excited, the update holds mu
+  const double after = double(estimator.friction_filter().covariance()(0, 0));
+  const Calibration<Scalar> calibration = default_calibration<Scalar>();
+  const double per_step = double(calibration.filter.process_noise + calibration.filter.coefficient_deviation_noise);
+  EXPECT_GT(after - before, 99.0 * per_step) << before << " -> " << after;
+  EXPECT_LT(after - before, 102.0 * per_step) << before << " -> " << after;
+}
+
 TYPED_TEST(EstimatorTest, FrozenInputsAtSpeedAreNotTrusted) {
   using Scalar = TypeParam;
   SyntheticDrive drive(default_calibration<double>(), kMuTrue, kHighwaySpeed);

@@ -48,13 +48,18 @@ class BaselineFrictionFilter {
     informed_y_.fill(false);
     excitation_.end();
     informed_time_ = Scalar(0);
+    unobserved_steps_ = Scalar(0);
   }
 
   void end_excitation() { excitation_.end(); }
+  // As est::FrictionFilter::note_unobserved: the next prediction adds the random walk of the time.
+  void note_unobserved(Scalar elapsed) { unobserved_steps_ += elapsed / nominal_dt_; }
 
   est::FrictionStepResult<Scalar> step(const est::FrictionMeasurement<Scalar>& m, Scalar dt) {
     est::FrictionStepResult<Scalar> result;
-    filter_.predict_random_walk(process_noise(dt));
+    filter_.predict_random_walk(process_noise(dt) + est::FrictionCovariance<Scalar>::Identity() *
+                                                        (tuning_.process_noise * unobserved_steps_));
+    unobserved_steps_ = Scalar(0);
     result.status.merge(filter_.status());
     excitation_.mark(m, result);
     if (any_excited(result)) {
@@ -220,6 +225,7 @@ class BaselineFrictionFilter {
   est::PerWheel<bool> informed_x_{};
   est::PerWheel<bool> informed_y_{};
   Scalar informed_time_ = Scalar(0);
+  Scalar unobserved_steps_ = Scalar(0);
   std::uint32_t reinflations_ = 0;
 };
 
