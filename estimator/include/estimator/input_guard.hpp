@@ -93,15 +93,17 @@ enum class InputFault : std::uint16_t {
   kTimeStep = 1u << 10,
 };
 
-// A persistent cross-check for an offset that never jumps: on a straight road the yaw rate must read
-// a_y / v_x (a_y = r v_x + dv_y/dt, and dv_y/dt averages out there). A gyro offset of 0.1 rad/s reads as
-// a 1 m/s^2 side force at 35 km/h. In a turn the check is not made: cornering transients, a slide and
-// braking in a turn part r from a_y / v_x by several times any useful limit (truth of the demo scenarios:
-// up to 4x 0.05 rad/s over 0.5 s) while both sensors are right. The finding is held until a straight
-// shows the signals consistent again. Two signals cannot tell which one is wrong, so both are flagged;
-// they share ESC_VehicleDynamics.
+// Persistent cross-checks for offsets that never jump, made on a straight road, where the car's motion is
+// known without a model: the yaw rate reads a_y / v_x (a_y = r v_x + dv_y/dt, and dv_y/dt averages
+// out), and INS_Vy reads about 0. A gyro offset of 0.1 rad/s reads as a 1 m/s^2 side force at 35 km/h;
+// an INS mounted 1 deg off in yaw reads v_y 0.5 m/s at 30 m/s. In a turn neither check is made:
+// cornering transients, a slide and braking in a turn part r from a_y / v_x by several times any
+// useful limit (truth of the demo scenarios: up to 4x 0.05 rad/s over 0.5 s) while both sensors are
+// right, and a v_y offset there reads as a softer road at both axles alike. A finding is held until a
+// straight shows the signals consistent again. r and a_y cannot tell which one is wrong, so both are
+// flagged; they share ESC_VehicleDynamics.
 template <typename Scalar>
-class YawRateCrossCheck {
+class StraightRoadCrossChecks {
  public:
   // The inputs after the per-signal checks; returns the InputFault bits of the inputs found inconsistent
   // and clears their valid flags in `in`.
@@ -113,20 +115,37 @@ class YawRateCrossCheck {
                           math::abs(in.steering_wheel_angle.value) < kStraightSteeringWheel<Scalar>;
     if (straight) {
       const Scalar blend = math::min(dt / kResidualTime<Scalar>, Scalar(1));
-      residual_ += blend * (in.yaw_rate.value - in.lat_accel.value / speed - residual_);
-      inconsistent_ =
-          math::abs(residual_) > (inconsistent_ ? kResidualRelease<Scalar> : kResidualLimit<Scalar>);
+      yaw_.note(in.yaw_rate.value - in.lat_accel.value / speed, blend, kYawLimit<Scalar>,
+                kYawRelease<Scalar>);
+      if (in.ins_lat_velocity.valid) {
+        ins_.note(in.ins_lat_velocity.value, blend, kInsLimit<Scalar>, kInsRelease<Scalar>);
+      }
     }
-    if (!inconsistent_) {
-      return 0u;
+    std::uint16_t faults = 0u;
+    if (yaw_.inconsistent) {
+      in.yaw_rate.valid = false;
+      in.lat_accel.valid = false;
+      faults |= static_cast<std::uint16_t>(InputFault::kYawRate) |
+                static_cast<std::uint16_t>(InputFault::kLatAccel);
     }
-    in.yaw_rate.valid = false;
-    in.lat_accel.valid = false;
-    return static_cast<std::uint16_t>(InputFault::kYawRate) |
-           static_cast<std::uint16_t>(InputFault::kLatAccel);
+    if (ins_.inconsistent && in.ins_lat_velocity.valid) {
+      in.ins_lat_velocity.valid = false;
+      faults |= static_cast<std::uint16_t>(InputFault::kInsVelocity);
+    }
+    return faults;
   }
 
  private:
+  // A residual averaged over kResidualTime, inconsistent above its limit until it falls below its release.
+  struct Residual {
+    Scalar mean = Scalar(0);
+    bool inconsistent = false;
+    void note(Scalar value, Scalar blend, Scalar limit, Scalar release) {
+      mean += blend * (value - mean);
+      inconsistent = math::abs(mean) > (inconsistent ? release : limit);
+    }
+  };
+
   template <typename S>
   static constexpr S kMinSpeed = static_cast<S>(5.0L);  // [m/s]: below, a_y / v_x is noise
   // Straight: |a_y| and the steering-wheel angle this small (0.15 rad: under 1 deg at the road wheel for
@@ -137,15 +156,19 @@ class YawRateCrossCheck {
   static constexpr S kStraightSteeringWheel = static_cast<S>(0.15L);  // [rad]
   template <typename S>
   static constexpr S kResidualTime = static_cast<S>(0.5L);  // [s]
-  // On the demo scenarios' straights the true residual stays below 0.022 rad/s (split-mu braking yaws
-  // the car); flagged above 0.05, cleared below 0.03.
+  // On the demo scenarios' straights the true residuals stay below 0.022 rad/s (split-mu braking yaws
+  // the car) and 0.15 m/s (weaving on ice).
   template <typename S>
-  static constexpr S kResidualLimit = static_cast<S>(0.05L);  // [rad/s]
+  static constexpr S kYawLimit = static_cast<S>(0.05L);  // [rad/s]
   template <typename S>
-  static constexpr S kResidualRelease = static_cast<S>(0.03L);  // [rad/s]
+  static constexpr S kYawRelease = static_cast<S>(0.03L);  // [rad/s]
+  template <typename S>
+  static constexpr S kInsLimit = static_cast<S>(0.4L);  // [m/s]
+  template <typename S>
+  static constexpr S kInsRelease = static_cast<S>(0.25L);  // [m/s]
 
-  Scalar residual_ = Scalar(0);
-  bool inconsistent_ = false;
+  Residual yaw_{};
+  Residual ins_{};
 };
 
 template <typename Scalar>
@@ -196,7 +219,7 @@ class InputGuard {
     if (!math::is_finite(in.dt) || !(in.dt > Scalar(0))) {
       faults_ |= static_cast<std::uint16_t>(InputFault::kTimeStep);
     } else {
-      faults_ |= yaw_cross_check_.check(out, long_velocity, in.dt);
+      faults_ |= straight_road_checks_.check(out, long_velocity, in.dt);
     }
     return out;
   }
@@ -264,7 +287,7 @@ class InputGuard {
   SignalGuard<Scalar> yaw_rate_{};
   SignalGuard<Scalar> steering_{};
   SignalGuard<Scalar> ins_lat_velocity_{};
-  YawRateCrossCheck<Scalar> yaw_cross_check_{};
+  StraightRoadCrossChecks<Scalar> straight_road_checks_{};
   std::uint16_t faults_ = 0u;
 };
 

@@ -170,5 +170,25 @@ void a_yaw_rate_offset_is_found_against_the_lateral_acceleration() {
 }
 VEHICLE_TEST_FLOAT_AND_DOUBLE(a_yaw_rate_offset_is_found_against_the_lateral_acceleration)
 
+// An INS that reads 0.5 m/s on a straight road from its first sample (a mounting error: no jump to see)
+// is flagged within 1 s; 0.1 m/s (crosswind, weaving) is not.
+template <typename Scalar>
+void an_ins_lateral_velocity_offset_is_found_on_a_straight_road() {
+  const Measured<Scalar> vx = valid<Scalar>(kSpeed);
+  const Measured<Scalar> vy = valid<Scalar>(0.0);
+  for (const double offset : {0.5, 0.1}) {
+    InputGuard<Scalar> guard(InputLimits<Scalar>{});
+    bool flagged = false;
+    for (int step = 0; step < 100; ++step) {
+      EstimatorInputs<Scalar> in = cruise_inputs<Scalar>(step);
+      in.ins_lat_velocity.value = s<Scalar>(offset);
+      flagged = !guard.check(in, vx, vy).ins_lat_velocity.valid;
+    }
+    EXPECT_EQ(flagged, offset > 0.4) << offset;
+    EXPECT_EQ(guard.faults(), flagged ? bit<Scalar>(InputFault::kInsVelocity) : 0u) << offset;
+  }
+}
+VEHICLE_TEST_FLOAT_AND_DOUBLE(an_ins_lateral_velocity_offset_is_found_on_a_straight_road)
+
 }  // namespace
 }  // namespace mu::est::test
