@@ -261,7 +261,8 @@ TYPED_TEST(EstimatorTest, AnInputGapGrowsTheCovarianceByItsRandomWalk) {
   estimator.step(drive.step<Scalar>(cruise));  // free rolling: nothing excited, the update holds mu
   const double after = double(estimator.friction_filter().covariance()(0, 0));
   const Calibration<Scalar> calibration = default_calibration<Scalar>();
-  const double per_step = double(calibration.filter.process_noise + calibration.filter.coefficient_deviation_noise);
+  const double per_step =
+      double(calibration.filter.process_noise + calibration.filter.coefficient_deviation_noise);
   EXPECT_GT(after - before, 99.0 * per_step) << before << " -> " << after;
   EXPECT_LT(after - before, 102.0 * per_step) << before << " -> " << after;
 }
