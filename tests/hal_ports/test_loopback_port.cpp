@@ -49,7 +49,7 @@ TEST(hal, RingBufferRefusesPushWhenFullAndKeepsContents) {
   EXPECT_EQ(value, 1);
   ASSERT_TRUE(ring.pop(value));
   EXPECT_EQ(value, 2);
-  ring.push(4);
+  ASSERT_TRUE(ring.push(4));
   ring.clear();
   EXPECT_TRUE(ring.empty());
   EXPECT_EQ((RingBuffer<int, 2>::capacity()), 2U);

@@ -268,7 +268,7 @@ TypicalRoadSet<Scalar> typical_roads(const Calibration<Scalar>& calibration) {
   for (std::uint8_t id = 1; id <= static_cast<std::uint8_t>(RoadId::kDryCobblestone); ++id) {
     const RoadId road = static_cast<RoadId>(id);
     if ((calibration.typical_roads & Calibration<Scalar>::road_bit(road)) != 0u) {
-      set.add(burckhardt_road<Scalar>(road));
+      static_cast<void>(set.add(burckhardt_road<Scalar>(road)));  // distinct ids, at most kCapacity
     }
   }
   return set;

@@ -205,13 +205,13 @@ class TypicalRoadSet {
     TypicalRoadSet set;
     for (const RoadId id : {RoadId::kDryAsphalt, RoadId::kDryConcrete, RoadId::kWetAsphalt,
                             RoadId::kWetCobblestone, RoadId::kSnow, RoadId::kIce}) {
-      set.add(burckhardt_road<Scalar>(id));
+      static_cast<void>(set.add(burckhardt_road<Scalar>(id)));  // distinct ids, at most kCapacity
     }
     return set;
   }
 
   // Inserts at its place in peak order. Refused (false) when the set is full or already holds the id.
-  bool add(const BurckhardtRoad<Scalar>& road) {
+  [[nodiscard]] bool add(const BurckhardtRoad<Scalar>& road) {
     if (size_ == kCapacity || find(road.id) != size_) {
       return false;
     }

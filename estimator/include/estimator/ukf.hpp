@@ -199,7 +199,7 @@ class Ukf {
 
   // Rejects (returns false, keeps the old configuration) a config with invalid sigma-point parameters,
   // inverted boxes, negative variance floors, negative jitter or a non-positive gate threshold.
-  bool configure(const Config& config) {
+  [[nodiscard]] bool configure(const Config& config) {
     if (!config_valid(config)) {
       return false;
     }
@@ -209,7 +209,7 @@ class Ukf {
 
   // Sets x = x0 (clamped to the box) and P = P0; P0 is also the value of every later reset. Rejects
   // non-finite input or a P0 that is not positive definite.
-  bool initialise(const StateVector& x0, const StateMatrix& P0) {
+  [[nodiscard]] bool initialise(const StateVector& x0, const StateMatrix& P0) {
     if (!x0.allFinite() || !P0.allFinite()) {
       return false;
     }
@@ -230,7 +230,7 @@ class Ukf {
   }
 
   // Overwrites x (clamped to the box); rejects non-finite input.
-  bool set_state(const StateVector& x) {
+  [[nodiscard]] bool set_state(const StateVector& x) {
     if (!x.allFinite()) {
       return false;
     }

@@ -10,7 +10,7 @@ namespace mu::hal {
 class CalibrationStore {
  public:
   // Fills `out`; false when the stored calibration cannot be used (then `out` is unchanged).
-  virtual bool load(est::Calibration<float>& out) = 0;
+  [[nodiscard]] virtual bool load(est::Calibration<float>& out) = 0;
 
  protected:
   ~CalibrationStore() = default;

@@ -29,8 +29,8 @@ enum class BusState : std::uint8_t { kErrorActive, kErrorWarning, kErrorPassive,
 class CanPort {
  public:
   // Takes the next received frame, if any; false when nothing is pending.
-  virtual bool receive(RxFrame& out) = 0;
-  virtual TxResult transmit(const CanFrame& frame) = 0;
+  [[nodiscard]] virtual bool receive(RxFrame& out) = 0;
+  [[nodiscard]] virtual TxResult transmit(const CanFrame& frame) = 0;
   virtual BusState state() const = 0;
 
  protected:

@@ -105,7 +105,7 @@ class LogReader {
 
   // kRecord: `out` holds the next record. kEnd: the source is exhausted. kStopped: strict mode met a
   // malformed line (reported to the sink); every later call returns kStopped as well.
-  Status next(LogRecord& out);
+  [[nodiscard]] Status next(LogRecord& out);
 
   std::size_t line_number() const { return line_number_; }  // lines consumed so far
   std::size_t records() const { return records_; }
@@ -158,7 +158,7 @@ class LogWriter {
   explicit LogWriter(hal::ByteSink& sink) : sink_(sink) {}
 
   // False (and nothing written) when the record is not representable; false when the sink fails.
-  bool write(const LogRecord& record);
+  [[nodiscard]] bool write(const LogRecord& record);
   std::size_t records() const { return records_; }
 
  private:

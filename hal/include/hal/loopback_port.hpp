@@ -21,7 +21,7 @@ class RingBuffer {
   static_assert(N > 0, "a ring buffer needs room for one element");
 
  public:
-  bool push(const T& value) {
+  [[nodiscard]] bool push(const T& value) {
     if (full()) {
       return false;
     }
@@ -30,7 +30,7 @@ class RingBuffer {
     return true;
   }
 
-  bool pop(T& out) {
+  [[nodiscard]] bool pop(T& out) {
     if (empty()) {
       return false;
     }
@@ -76,7 +76,7 @@ class LoopbackPort final : public CanPort {
   explicit LoopbackPort(const Clock* clock = nullptr) : clock_(clock) {}
 
   // Queues a frame for receive(); false (and counted) when the receive ring is full.
-  bool inject(const CanFrame& frame, std::int64_t timestamp_us) {
+  [[nodiscard]] bool inject(const CanFrame& frame, std::int64_t timestamp_us) {
     if (!rx_.push(RxFrame{frame, timestamp_us})) {
       ++counters_.rx_dropped;
       return false;
@@ -85,7 +85,7 @@ class LoopbackPort final : public CanPort {
   }
 
   // Oldest transmitted frame not taken yet; false when there is none.
-  bool take_transmitted(TxRecord& out) { return tx_.pop(out); }
+  [[nodiscard]] bool take_transmitted(TxRecord& out) { return tx_.pop(out); }
 
   // The next `count` calls to transmit() return `result` (a failure; kOk scripts nothing) without
   // capturing the frame.
@@ -101,7 +101,8 @@ class LoopbackPort final : public CanPort {
   TxResult transmit(const CanFrame& frame) override {
     const TxResult result = admit();
     if (result == TxResult::kOk) {
-      tx_.push(TxRecord{frame, clock_ != nullptr ? clock_->now_us() : 0});
+      static_cast<void>(
+          tx_.push(TxRecord{frame, clock_ != nullptr ? clock_->now_us() : 0}));  // admit(): not full
       ++counters_.tx_accepted;
     } else if (result == TxResult::kOverrun) {
       ++counters_.tx_overruns;

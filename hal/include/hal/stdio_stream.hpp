@@ -29,7 +29,7 @@ class StdioByteSink final : public ByteSink {
   explicit StdioByteSink(std::FILE* file) : file_(file) {}
 
   bool write(const char* data, std::size_t length) override;
-  bool flush();
+  [[nodiscard]] bool flush();
   // The errno of the first failed write or flush, 0 while none failed.
   int error() const { return error_; }
 

@@ -163,9 +163,9 @@ TYRE_SCALAR_TEST(AdjacentRoadStartsAtDryAsphalt) {
   EXPECT_NEAR(wide(selector.selected().peak.mu), 1.170, 1e-3);
 
   TypicalRoadSet<Scalar> low_roads;
-  low_roads.add(burckhardt_road<Scalar>(RoadId::kSnow));
-  low_roads.add(burckhardt_road<Scalar>(RoadId::kWetAsphalt));
-  low_roads.add(burckhardt_road<Scalar>(RoadId::kIce));
+  ASSERT_TRUE(low_roads.add(burckhardt_road<Scalar>(RoadId::kSnow)));
+  ASSERT_TRUE(low_roads.add(burckhardt_road<Scalar>(RoadId::kWetAsphalt)));
+  ASSERT_TRUE(low_roads.add(burckhardt_road<Scalar>(RoadId::kIce)));
   const AdjacentRoadSelector<Scalar> without_asphalt(low_roads);
   EXPECT_EQ(without_asphalt.selected().road.id, RoadId::kWetAsphalt);  // the highest peak of that set
 }

@@ -37,18 +37,18 @@ class BaselineFrictionFilter {
         excitation_(calibration.excitation),
         nominal_dt_(calibration.nominal_dt),
         tyre_(tyre) {
-    filter_.configure(filter_config());
-    reset();
+    // validate(calibration) guarantees a valid configuration and a positive definite prior.
+    static_cast<void>(filter_.configure(filter_config()) && reset());
   }
 
-  void reset() {
-    filter_.initialise(est::FrictionState<Scalar>::Constant(tuning_.initial_mu),
-                       est::FrictionCovariance<Scalar>::Identity() * tuning_.initial_variance);
+  [[nodiscard]] bool reset() {
     informed_x_.fill(false);
     informed_y_.fill(false);
     excitation_.end();
     informed_time_ = Scalar(0);
     unobserved_steps_ = Scalar(0);
+    return filter_.initialise(est::FrictionState<Scalar>::Constant(tuning_.initial_mu),
+                              est::FrictionCovariance<Scalar>::Identity() * tuning_.initial_variance);
   }
 
   void end_excitation() { excitation_.end(); }

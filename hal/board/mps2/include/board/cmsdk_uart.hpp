@@ -27,7 +27,7 @@ class ByteRing {
   }
   std::size_t space() const { return Capacity - size(); }
 
-  bool push(std::uint8_t byte) {
+  [[nodiscard]] bool push(std::uint8_t byte) {
     const std::size_t head = head_.load(std::memory_order_relaxed);
     if (head - tail_.load(std::memory_order_acquire) == Capacity) {
       return false;
@@ -37,7 +37,7 @@ class ByteRing {
     return true;
   }
 
-  bool pop(std::uint8_t& byte) {
+  [[nodiscard]] bool pop(std::uint8_t& byte) {
     const std::size_t tail = tail_.load(std::memory_order_relaxed);
     if (head_.load(std::memory_order_acquire) == tail) {
       return false;
