@@ -107,10 +107,10 @@ class StraightRoadCrossChecks {
  public:
   // The inputs after the per-signal checks; returns the InputFault bits of the inputs found inconsistent
   // and clears their valid flags in `in`.
-  std::uint16_t check(EstimatorInputs<Scalar>& in, const Measured<Scalar>& long_velocity, Scalar dt) {
-    const Scalar speed = long_velocity.value;
-    const bool straight = long_velocity.valid && math::abs(speed) >= kMinSpeed<Scalar> && in.yaw_rate.valid &&
-                          in.lat_accel.valid && math::abs(in.lat_accel.value) < kStraightLatAccel<Scalar> &&
+  // `kinematic`: v_x is known and fast enough for a_y / v_x to mean something.
+  std::uint16_t check(EstimatorInputs<Scalar>& in, Scalar speed, bool kinematic, Scalar dt) {
+    const bool straight = kinematic && in.yaw_rate.valid && in.lat_accel.valid &&
+                          math::abs(in.lat_accel.value) < kStraightLatAccel<Scalar> &&
                           in.steering_wheel_angle.valid &&
                           math::abs(in.steering_wheel_angle.value) < kStraightSteeringWheel<Scalar>;
     if (straight) {
@@ -146,8 +146,6 @@ class StraightRoadCrossChecks {
     }
   };
 
-  template <typename S>
-  static constexpr S kMinSpeed = static_cast<S>(5.0L);  // [m/s]: below, a_y / v_x is noise
   // Straight: |a_y| and the steering-wheel angle this small (0.15 rad: under 1 deg at the road wheel for
   // steering ratios of 12-20).
   template <typename S>
@@ -176,7 +174,7 @@ class InputGuard {
  public:
   explicit InputGuard(const InputLimits<Scalar>& limits) : limits_(limits) {}
 
-  // `motion` is the latest velocity estimate (the previous step's): v_x enables the frozen-value check
+  // long_velocity and lat_velocity are the previous step's estimates: v_x enables the frozen-value check
   // while driving, and with v_y it tells what a wheel, the yaw rate, a_y and INS_Vy should read, so that
   // a signal that jumped is trusted again once it agrees with the car's motion.
   EstimatorInputs<Scalar> check(const EstimatorInputs<Scalar>& in, const Measured<Scalar>& long_velocity,
@@ -193,7 +191,7 @@ class InputGuard {
           plain_range(in.wheel_torque[wheel], kMaxWheelTorque, InputFault::kWheelTorque);
     }
     // Cornering kinematics a_y = r v_x + dv_y/dt: away from transients each predicts the other.
-    const bool kinematic = long_velocity.valid && moving;
+    const bool kinematic = long_velocity.valid && math::abs(speed) >= kKinematicMinSpeed<Scalar>;
     const Expectation<Scalar> yaw_expected =
         relative_expectation(kinematic ? in.lat_accel.value / speed : Scalar(0), kYawAgreementAbs<Scalar>,
                              kinematic && in.lat_accel.valid);
@@ -219,7 +217,7 @@ class InputGuard {
     if (!math::is_finite(in.dt) || !(in.dt > Scalar(0))) {
       faults_ |= static_cast<std::uint16_t>(InputFault::kTimeStep);
     } else {
-      faults_ |= straight_road_checks_.check(out, long_velocity, in.dt);
+      faults_ |= straight_road_checks_.check(out, speed, kinematic, in.dt);
     }
     return out;
   }
@@ -229,6 +227,9 @@ class InputGuard {
  private:
   // PT_WheelTorques carries +-4094 Nm; anything beyond is a decoding or conditioning defect.
   static constexpr Scalar kMaxWheelTorque = Scalar(5000);
+  // Below this |v_x| [m/s] a_y / v_x is noise: r and a_y do not predict each other.
+  template <typename S>
+  static constexpr S kKinematicMinSpeed = static_cast<S>(5.0L);
   // Agreement bands of a signal that jumped with what the car's motion says it should read: the larger
   // of an absolute floor and kRelativeAgreement of the expected value. Cornering transients and slides
   // (dv_y/dt) part r from a_y / v_x by up to about a third; the floors cover noise and a straight road.

@@ -473,6 +473,8 @@ class MuEstimator {
     output_.mu_y_opt = fused.mu_y_opt;
     output_.road_class = can_road_class(roads_[roads_.nearest(fused.mu_peak)].road.id);
     adjacent_.update(fused.mu_peak);
+    band_inside_box_ =
+        fused.mu_lower > calibration_.filter.state_min && fused.mu_upper < calibration_.filter.state_max;
     note_settling(fused, dt);
   }
 
@@ -486,8 +488,6 @@ class MuEstimator {
     average_mu_ +=
         math::min(dt / calibration_.status.nis_window_time, Scalar(1)) * (fused.mu_peak - average_mu_);
     settled_ = math::abs(fused.mu_peak - average_mu_) <= kNormalQuantile95<Scalar> * fused.sigma;
-    band_inside_box_ =
-        fused.mu_lower > calibration_.filter.state_min && fused.mu_upper < calibration_.filter.state_max;
   }
 
   // `candidate` is what the inputs allow (Degraded, or Valid when they were fine); the rules in the

@@ -182,15 +182,22 @@ TEST(EstimatorPrecision, FloatAndDoubleAgreeOverSixtySeconds) {
 // velocity pre-estimate re-anchored without the slipping wheels (issue 11); until then the estimator
 // must stay below Valid rather than publish what the gap corrupted.
 constexpr double kFalseValidError = 0.05;  // mu_eval's definition of a false Valid
+
+// Free rolling first (v_x is learnt from the wheels), then identifying braking for 2.5 s.
+template <typename Scalar>
+void drive_until_identified(SyntheticDrive& drive, MuEstimator<Scalar>& estimator) {
+  for (int step = 0; step < 50; ++step) {
+    estimator.step(drive.step<Scalar>(DriveCommand{}));
+  }
+  drive_identifying_braking(drive, estimator, 250);
+}
+
 template <typename Scalar, typename Corrupt>
 void expect_survives(Corrupt corrupt, const char* what) {
   SyntheticDrive drive(default_calibration<double>(), kMuTrue, kHighwaySpeed);
   drive.report_wheel_torques(true);
   MuEstimator<Scalar> estimator(default_calibration<Scalar>());
-  for (int step = 0; step < 50; ++step) {  // free rolling first: v_x is learnt from the wheels
-    estimator.step(drive.step<Scalar>(DriveCommand{}));
-  }
-  drive_identifying_braking(drive, estimator, 250);
+  drive_until_identified(drive, estimator);
   ASSERT_EQ(estimator.output().status, EstimatorStatus::kValid) << what;
   const DriveCommand braking{kIdentifyingSlip, 0.0, kFrontBiasedRearShare};
   for (int step = 0; step < 100; ++step) {
@@ -247,10 +254,7 @@ TYPED_TEST(EstimatorTest, AnInputGapGrowsTheCovarianceByItsRandomWalk) {
   SyntheticDrive drive(default_calibration<double>(), kMuTrue, kHighwaySpeed);
   drive.report_wheel_torques(true);
   MuEstimator<Scalar> estimator(default_calibration<Scalar>());
-  for (int step = 0; step < 50; ++step) {
-    estimator.step(drive.step<Scalar>(DriveCommand{}));
-  }
-  drive_identifying_braking(drive, estimator, 250);
+  drive_until_identified(drive, estimator);
   const DriveCommand cruise{};
   const double before = double(estimator.friction_filter().covariance()(0, 0));
   for (int step = 0; step < 100; ++step) {

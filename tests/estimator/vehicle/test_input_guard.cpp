@@ -42,6 +42,19 @@ std::uint16_t bit(InputFault fault) {
   return static_cast<std::uint16_t>(fault);
 }
 
+// An InputGuard whose previous motion estimate is straight driving at kSpeed.
+template <typename Scalar>
+class CruiseGuard {
+ public:
+  EstimatorInputs<Scalar> check(const EstimatorInputs<Scalar>& in) {
+    return guard_.check(in, valid<Scalar>(kSpeed), valid<Scalar>(0.0));
+  }
+  std::uint16_t faults() const { return guard_.faults(); }
+
+ private:
+  InputGuard<Scalar> guard_{InputLimits<Scalar>{}};
+};
+
 // A level jump that a step-to-step check would accept from the second sample on.
 template <typename Scalar>
 void a_signal_that_jumped_waits_for_its_expectation() {
@@ -75,26 +88,24 @@ VEHICLE_TEST_FLOAT_AND_DOUBLE(without_an_expectation_a_jump_costs_one_sample)
 // flagged for as long as the fault lasts, and trusted again once back at the car's speed.
 template <typename Scalar>
 void wheels_at_300_and_0_kmh_stay_flagged_until_they_read_the_car_speed() {
-  InputGuard<Scalar> guard(InputLimits<Scalar>{});
-  const Measured<Scalar> vx = valid<Scalar>(kSpeed);
-  const Measured<Scalar> vy = valid<Scalar>(0.0);
+  CruiseGuard<Scalar> guard;
   const std::uint16_t all_wheels =
       bit<Scalar>(InputFault::kWheelSpeedFL) | bit<Scalar>(InputFault::kWheelSpeedFR) |
       bit<Scalar>(InputFault::kWheelSpeedRL) | bit<Scalar>(InputFault::kWheelSpeedRR);
-  guard.check(cruise_inputs<Scalar>(), vx, vy);
+  guard.check(cruise_inputs<Scalar>());
   EXPECT_EQ(guard.faults(), 0u);
   for (int step = 0; step < 100; ++step) {
     EstimatorInputs<Scalar> faulty = cruise_inputs<Scalar>(step);
     faulty.wheel_speed[kFrontLeft].value = faulty.wheel_speed[kFrontRight].value = s<Scalar>(300.0 / 3.6);
     faulty.wheel_speed[kRearLeft].value = faulty.wheel_speed[kRearRight].value = Scalar(0);
-    const EstimatorInputs<Scalar> out = guard.check(faulty, vx, vy);
+    const EstimatorInputs<Scalar> out = guard.check(faulty);
     for (const Measured<Scalar>& wheel : out.wheel_speed) {
       ASSERT_FALSE(wheel.valid) << step;
     }
     ASSERT_EQ(guard.faults() & all_wheels, all_wheels) << step;
   }
-  guard.check(cruise_inputs<Scalar>(), vx, vy);  // the step back
-  const EstimatorInputs<Scalar> out = guard.check(cruise_inputs<Scalar>(), vx, vy);
+  guard.check(cruise_inputs<Scalar>());  // the step back
+  const EstimatorInputs<Scalar> out = guard.check(cruise_inputs<Scalar>());
   for (const Measured<Scalar>& wheel : out.wheel_speed) {
     EXPECT_TRUE(wheel.valid);
   }
@@ -105,14 +116,12 @@ VEHICLE_TEST_FLOAT_AND_DOUBLE(wheels_at_300_and_0_kmh_stay_flagged_until_they_re
 // INS_Vy jumping to 2 m/s on a straight road (issue 11 item 2) disagrees with v_y = 0.
 template <typename Scalar>
 void ins_lateral_velocity_jumping_to_2_mps_while_straight_is_flagged() {
-  InputGuard<Scalar> guard(InputLimits<Scalar>{});
-  const Measured<Scalar> vx = valid<Scalar>(kSpeed);
-  const Measured<Scalar> vy = valid<Scalar>(0.0);
-  guard.check(cruise_inputs<Scalar>(), vx, vy);
+  CruiseGuard<Scalar> guard;
+  guard.check(cruise_inputs<Scalar>());
   for (int step = 0; step < 100; ++step) {
     EstimatorInputs<Scalar> faulty = cruise_inputs<Scalar>(step);
     faulty.ins_lat_velocity.value = s<Scalar>(2.0);
-    EXPECT_FALSE(guard.check(faulty, vx, vy).ins_lat_velocity.valid) << step;
+    EXPECT_FALSE(guard.check(faulty).ins_lat_velocity.valid) << step;
     EXPECT_EQ(guard.faults(), bit<Scalar>(InputFault::kInsVelocity)) << step;
   }
 }
@@ -122,18 +131,16 @@ VEHICLE_TEST_FLOAT_AND_DOUBLE(ins_lateral_velocity_jumping_to_2_mps_while_straig
 // turn (a_y = r v_x) the same level is plausible and is trusted again after the jump's sample.
 template <typename Scalar>
 void a_yaw_rate_jump_is_judged_by_the_lateral_acceleration() {
-  const Measured<Scalar> vx = valid<Scalar>(kSpeed);
-  const Measured<Scalar> vy = valid<Scalar>(0.0);
   for (const bool turning : {false, true}) {
-    InputGuard<Scalar> guard(InputLimits<Scalar>{});
+    CruiseGuard<Scalar> guard;
     EstimatorInputs<Scalar> in = cruise_inputs<Scalar>();
-    guard.check(in, vx, vy);
+    guard.check(in);
     in.yaw_rate.value = s<Scalar>(0.6);
     in.lat_accel.value = turning ? s<Scalar>(0.6 * kSpeed) : Scalar(0);
     in.lat_accel.valid = true;
-    guard.check(in, vx, vy);  // the jump's own sample
+    guard.check(in);  // the jump's own sample
     for (int step = 0; step < 50; ++step) {
-      const EstimatorInputs<Scalar> out = guard.check(in, vx, vy);
+      const EstimatorInputs<Scalar> out = guard.check(in);
       EXPECT_EQ(out.yaw_rate.valid, turning) << step;
     }
   }
@@ -145,26 +152,24 @@ VEHICLE_TEST_FLOAT_AND_DOUBLE(a_yaw_rate_jump_is_judged_by_the_lateral_accelerat
 // where r and a_y / v_x part (a slide: r 0.3 rad/s with a_y for 0.2 rad/s).
 template <typename Scalar>
 void a_yaw_rate_offset_is_found_against_the_lateral_acceleration() {
-  const Measured<Scalar> vx = valid<Scalar>(kSpeed);
-  const Measured<Scalar> vy = valid<Scalar>(0.0);
   const std::uint16_t both = bit<Scalar>(InputFault::kYawRate) | bit<Scalar>(InputFault::kLatAccel);
-  InputGuard<Scalar> offset(InputLimits<Scalar>{});
+  CruiseGuard<Scalar> offset;
   int flagged_at = -1;
   for (int step = 0; step < 300 && flagged_at < 0; ++step) {
     EstimatorInputs<Scalar> in = cruise_inputs<Scalar>(step);
     in.yaw_rate.value += s<Scalar>(0.1);
-    offset.check(in, vx, vy);
+    offset.check(in);
     flagged_at = (offset.faults() & both) == both ? step : -1;
   }
   EXPECT_GE(flagged_at, 0);
   EXPECT_LE(flagged_at * kDt, 1.5);
-  InputGuard<Scalar> turn(InputLimits<Scalar>{});
+  CruiseGuard<Scalar> turn;
   for (int step = 0; step < 500; ++step) {
     EstimatorInputs<Scalar> in = cruise_inputs<Scalar>(step);
     in.yaw_rate.value += s<Scalar>(0.3);
     in.lat_accel.value += s<Scalar>(0.2 * kSpeed);
     in.steering_wheel_angle.value = s<Scalar>(1.0);
-    turn.check(in, vx, vy);
+    turn.check(in);
     ASSERT_EQ(turn.faults(), 0u) << step;
   }
 }
@@ -174,15 +179,13 @@ VEHICLE_TEST_FLOAT_AND_DOUBLE(a_yaw_rate_offset_is_found_against_the_lateral_acc
 // is flagged within 1 s; 0.1 m/s (crosswind, weaving) is not.
 template <typename Scalar>
 void an_ins_lateral_velocity_offset_is_found_on_a_straight_road() {
-  const Measured<Scalar> vx = valid<Scalar>(kSpeed);
-  const Measured<Scalar> vy = valid<Scalar>(0.0);
   for (const double offset : {0.5, 0.1}) {
-    InputGuard<Scalar> guard(InputLimits<Scalar>{});
+    CruiseGuard<Scalar> guard;
     bool flagged = false;
     for (int step = 0; step < 100; ++step) {
       EstimatorInputs<Scalar> in = cruise_inputs<Scalar>(step);
       in.ins_lat_velocity.value = s<Scalar>(offset);
-      flagged = !guard.check(in, vx, vy).ins_lat_velocity.valid;
+      flagged = !guard.check(in).ins_lat_velocity.valid;
     }
     EXPECT_EQ(flagged, offset > 0.4) << offset;
     EXPECT_EQ(guard.faults(), flagged ? bit<Scalar>(InputFault::kInsVelocity) : 0u) << offset;
